@@ -1,0 +1,22 @@
+//! The model file format: types, reading with diagnostics, writing, and the format-preserving
+//! patch. See `docs/format.md`.
+
+pub mod document;
+pub mod patch;
+pub mod read;
+pub mod spanned;
+pub mod value;
+pub mod write;
+pub mod xml;
+
+pub use document::Document;
+pub use read::read_document;
+pub use write::write_document;
+
+/// The JSON Schema of the format, generated from the same types the reader fills.
+pub fn json_schema() -> String {
+    let schema = schemars::schema_for!(Document);
+    let mut s = serde_json::to_string_pretty(&schema).expect("a schema serialises");
+    s.push('\n');
+    s
+}

@@ -1,0 +1,12 @@
+//! model-tool: OpenSim-style musculoskeletal models of the shoulder girdle.
+//!
+//! Data flows one way: `format` (XML text ↔ `Document`) → `model` (compiled, validated) → the
+//! mechanics layers. `load` is the usual entry point.
+
+pub mod diagnostic;
+pub mod format;
+pub mod load;
+pub mod model;
+pub mod output;
+
+pub use load::{LoadError, Loaded, load_model, load_model_text};

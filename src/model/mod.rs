@@ -1,0 +1,288 @@
+//! The compiled model: every name resolved to an index, every number in nalgebra types, the
+//! defaults filled in. Nothing here knows XML; `compile` builds it from a `format::Document`
+//! and is where the validation rules about meaning live.
+
+mod compile;
+mod inertia;
+
+pub use compile::compile;
+pub use inertia::check_inertia;
+
+use crate::format::document::{CurveSet, Effort, TendonModel};
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+/// Default specific tension σ, Pa (design §3; the thesis's 330 kPa).
+pub const DEFAULT_MAX_STRESS: f64 = 330_000.0;
+/// Default tendon strain at Fom for the `thesis` linear tendon (`thesis/CHECKS.md` §5).
+pub const DEFAULT_TENDON_STRAIN_AT_FOM: f64 = 0.0335;
+/// Default gravity, m/s², ground frame (Y up).
+pub const DEFAULT_GRAVITY: [f64; 3] = [0.0, -9.80665, 0.0];
+
+pub type BodyIndex = usize;
+pub type JointIndex = usize;
+pub type CoordinateIndex = usize;
+pub type MarkerIndex = usize;
+
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub name: String,
+    /// m/s², ground frame.
+    pub gravity: Vector3<f64>,
+    pub bodies: Vec<Body>,
+    /// The one fixed body.
+    pub ground: BodyIndex,
+    /// Parents before children, so forward kinematics is one pass.
+    pub joints: Vec<Joint>,
+    pub coordinates: Vec<Coordinate>,
+    /// Every body's markers, in document order.
+    pub markers: Vec<Marker>,
+    pub constraints: Vec<EllipsoidContact>,
+    pub muscles: Vec<Muscle>,
+    pub protocols: Vec<Protocol>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Body {
+    pub name: String,
+    /// kg; 0 for the ground.
+    pub mass: f64,
+    /// Mass centre, body frame, m.
+    pub mass_center: Vector3<f64>,
+    /// Inertia about the mass centre, body frame, kg·m².
+    pub inertia: Matrix3<f64>,
+    pub point_masses: Vec<PointMass>,
+    /// The joint whose child this body is (`None` for the ground).
+    pub joint: Option<JointIndex>,
+}
+
+#[derive(Clone, Debug)]
+pub struct PointMass {
+    pub name: String,
+    /// Body frame, m.
+    pub location: Vector3<f64>,
+    /// kg.
+    pub mass: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct Joint {
+    pub name: String,
+    pub parent: BodyIndex,
+    pub child: BodyIndex,
+    /// Joint centre in the parent frame, m.
+    pub location: Vector3<f64>,
+    /// Fixed rotation of the joint frame relative to the parent.
+    pub orientation: Rotation3<f64>,
+    /// Applied in order, each about its axis in the frame the previous ones reached.
+    pub rotations: Vec<JointRotation>,
+}
+
+#[derive(Clone, Debug)]
+pub struct JointRotation {
+    pub coordinate: CoordinateIndex,
+    pub axis: Unit<Vector3<f64>>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Coordinate {
+    pub name: String,
+    /// rad.
+    pub default: f64,
+    pub min: f64,
+    pub max: f64,
+    pub locked: bool,
+    pub joint: JointIndex,
+}
+
+#[derive(Clone, Debug)]
+pub struct Marker {
+    pub name: String,
+    pub body: BodyIndex,
+    /// Body frame, m.
+    pub location: Vector3<f64>,
+}
+
+/// Points held on an ellipsoid surface; `dependent[i]` are solved from the other coordinates.
+#[derive(Clone, Debug)]
+pub struct EllipsoidContact {
+    pub name: String,
+    pub body: BodyIndex,
+    /// Body frame, m.
+    pub center: Vector3<f64>,
+    /// Semi-axes, m.
+    pub radii: Vector3<f64>,
+    /// Ellipsoid axes in the body frame.
+    pub orientation: Rotation3<f64>,
+    pub points: Vec<ContactPoint>,
+    pub dependent: Vec<CoordinateIndex>,
+}
+
+#[derive(Clone, Debug)]
+pub struct ContactPoint {
+    pub name: String,
+    pub body: BodyIndex,
+    /// Body frame, m.
+    pub location: Vector3<f64>,
+}
+
+/// A point fixed to a body.
+#[derive(Clone, Debug)]
+pub struct Attachment {
+    pub body: BodyIndex,
+    /// Body frame, m.
+    pub location: Vector3<f64>,
+}
+
+/// A cylinder's or sphere's frame on its body.
+#[derive(Clone, Debug)]
+pub struct ObstacleFrame {
+    pub body: BodyIndex,
+    /// Origin of the obstacle frame in the body frame, m.
+    pub location: Vector3<f64>,
+    /// Obstacle axes in the body frame.
+    pub orientation: Rotation3<f64>,
+}
+
+/// +1 for a right-handed wrap about the obstacle's z axis, −1 for left-handed.
+pub type Sense = f64;
+
+#[derive(Clone, Debug)]
+pub struct CylinderObstacle {
+    pub frame: ObstacleFrame,
+    pub radius: f64,
+    /// For drawing and export only.
+    pub length: Option<f64>,
+    pub sense: Sense,
+}
+
+#[derive(Clone, Debug)]
+pub enum Obstacle {
+    Cylinder(CylinderObstacle),
+    DoubleCylinder { u: CylinderObstacle, v: CylinderObstacle },
+    Sphere { frame: ObstacleFrame, radius: f64, sense: Sense },
+    Stub { frame: ObstacleFrame, radius: f64, length: Option<f64>, sense: Sense },
+}
+
+/// Origin, via points, insertion; the obstacle (if any) wraps the segment that starts at
+/// `points[obstacle_after]`.
+#[derive(Clone, Debug)]
+pub struct MusclePath {
+    pub points: Vec<Attachment>,
+    pub obstacle: Option<(usize, Obstacle)>,
+}
+
+/// A fitted length with its optional bounds, m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Parameter {
+    pub value: f64,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+/// Where a muscle's maximal isometric force comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Strength {
+    /// m³; Fom = max_stress · volume / Lom.
+    Volume(f64),
+    /// N.
+    MaxIsometricForce(f64),
+}
+
+#[derive(Clone, Debug)]
+pub struct Muscle {
+    pub name: String,
+    pub path: MusclePath,
+    pub optimal_fiber_length: Parameter,
+    pub tendon_slack_length: Parameter,
+    pub strength: Strength,
+    /// Pa.
+    pub max_stress: f64,
+    pub curves: CurveSet,
+    pub tendon_strain_at_fom: f64,
+    pub tendon: TendonModel,
+    /// rad.
+    pub pennation_angle: f64,
+}
+
+impl Muscle {
+    /// Fom, N.
+    pub fn max_isometric_force(&self) -> f64 {
+        match self.strength {
+            Strength::Volume(v) => self.max_stress * v / self.optimal_fiber_length.value,
+            Strength::MaxIsometricForce(f) => f,
+        }
+    }
+}
+
+/// atan2(v·toward, v·zero) with v from marker `from` to marker `to`, ground frame.
+#[derive(Clone, Debug)]
+pub struct AngleMeasure {
+    pub from: MarkerIndex,
+    pub to: MarkerIndex,
+    pub zero: Unit<Vector3<f64>>,
+    pub toward: Unit<Vector3<f64>>,
+    /// Subtract the value at the default pose.
+    pub relative_to_default: bool,
+}
+
+#[derive(Clone, Debug)]
+pub struct Protocol {
+    pub name: String,
+    pub effort: Effort,
+    pub apparatus: Attachment,
+    /// The joint whose centre starts the humeral axis.
+    pub humeral_joint: JointIndex,
+    /// Required humeral-axis direction, ground frame.
+    pub humeral_direction: Unit<Vector3<f64>>,
+    pub medial_epicondyle: MarkerIndex,
+    pub lateral_epicondyle: MarkerIndex,
+    /// Epicondyle-axis direction before internal rotation, ground frame.
+    pub epicondyle_reference: Unit<Vector3<f64>>,
+    /// rad.
+    pub internal_rotation: f64,
+    /// Coordinates held, with their values.
+    pub fixed: Vec<(CoordinateIndex, f64)>,
+    pub elevation: AngleMeasure,
+    pub protraction: AngleMeasure,
+}
+
+impl Model {
+    pub fn body_index(&self, name: &str) -> Option<BodyIndex> {
+        self.bodies.iter().position(|b| b.name == name)
+    }
+    pub fn coordinate_index(&self, name: &str) -> Option<CoordinateIndex> {
+        self.coordinates.iter().position(|c| c.name == name)
+    }
+    pub fn marker_index(&self, name: &str) -> Option<MarkerIndex> {
+        self.markers.iter().position(|m| m.name == name)
+    }
+    pub fn muscle_index(&self, name: &str) -> Option<usize> {
+        self.muscles.iter().position(|m| m.name == name)
+    }
+    pub fn protocol_index(&self, name: &str) -> Option<usize> {
+        self.protocols.iter().position(|p| p.name == name)
+    }
+
+    /// `validate`'s summary: "4 bodies, 3 joints, 9 coordinates, 1 constraint, 19 muscles, 4 protocols".
+    pub fn summary(&self) -> String {
+        fn n(count: usize, one: &str, many: &str) -> String {
+            format!("{count} {}", if count == 1 { one } else { many })
+        }
+        [
+            n(self.bodies.len(), "body", "bodies"),
+            n(self.joints.len(), "joint", "joints"),
+            n(self.coordinates.len(), "coordinate", "coordinates"),
+            n(self.constraints.len(), "constraint", "constraints"),
+            n(self.muscles.len(), "muscle", "muscles"),
+            n(self.protocols.len(), "protocol", "protocols"),
+        ]
+        .join(", ")
+    }
+}
+
+/// Body-fixed X-Y-Z rotation (OpenSim's `xyz_body_rotation`): R = Rx(a)·Ry(b)·Rz(c).
+pub fn body_fixed_xyz(angles: [f64; 3]) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&Vector3::x_axis(), angles[0])
+        * Rotation3::from_axis_angle(&Vector3::y_axis(), angles[1])
+        * Rotation3::from_axis_angle(&Vector3::z_axis(), angles[2])
+}
