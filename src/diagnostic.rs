@@ -18,6 +18,12 @@ impl Span {
         Span { start, end }
     }
 
+    /// The span of a stand-in for a value that failed to read; diagnostics there are dropped.
+    pub const POISONED: Span = Span {
+        start: usize::MAX,
+        end: usize::MAX,
+    };
+
     pub fn at(offset: usize) -> Self {
         Span::new(offset, offset)
     }
@@ -71,12 +77,19 @@ pub struct Diagnostics {
 }
 
 impl Diagnostics {
+    /// Records an error; one about a poisoned value (already reported) is dropped.
     pub fn error(&mut self, span: Span, message: impl Into<String>) {
-        self.items.push(Diagnostic::error(span, message));
+        self.push(Diagnostic::error(span, message));
     }
 
     pub fn warning(&mut self, span: Span, message: impl Into<String>) {
-        self.items.push(Diagnostic::warning(span, message));
+        self.push(Diagnostic::warning(span, message));
+    }
+
+    fn push(&mut self, d: Diagnostic) {
+        if d.span != Span::POISONED {
+            self.items.push(d);
+        }
     }
 
     pub fn has_errors(&self) -> bool {
@@ -176,7 +189,7 @@ pub fn suggestion<'a>(found: &str, expected: impl IntoIterator<Item = &'a str>) 
 }
 
 /// A sentence tail listing what was expected, with a suggestion first when one is close.
-pub fn expected_one_of<'a>(found: &str, expected: &[&'a str]) -> String {
+pub fn expected_one_of(found: &str, expected: &[&str]) -> String {
     let list = expected
         .iter()
         .map(|e| format!("`{e}`"))

@@ -17,7 +17,10 @@ pub struct Loaded {
 
 impl Loaded {
     pub fn located(&self) -> Vec<Located> {
-        self.diagnostics.iter().map(|d| self.source.locate(d)).collect()
+        self.diagnostics
+            .iter()
+            .map(|d| self.source.locate(d))
+            .collect()
     }
 
     /// The model, or every error as `FILE:LINE:COL: error: …` lines.
@@ -67,10 +70,16 @@ pub fn load_model_text(name: &str, text: String) -> Loaded {
 /// Reads a file (refusing files over the size limit before reading them whole).
 pub fn load_model(path: &Path) -> Result<Loaded, LoadError> {
     let name = path.display().to_string();
-    let io = |e: std::io::Error| LoadError::Io { path: name.clone(), message: e.to_string() };
+    let io = |e: std::io::Error| LoadError::Io {
+        path: name.clone(),
+        message: e.to_string(),
+    };
     let meta = std::fs::metadata(path).map_err(io)?;
     if meta.is_dir() {
-        return Err(LoadError::Io { path: name, message: "is a directory, not a model file".into() });
+        return Err(LoadError::Io {
+            path: name,
+            message: "is a directory, not a model file".into(),
+        });
     }
     let limit = crate::format::read::MAX_FILE_BYTES as u64;
     if meta.len() > limit {
@@ -86,7 +95,10 @@ pub fn load_model(path: &Path) -> Result<Loaded, LoadError> {
     let bytes = std::fs::read(path).map_err(io)?;
     let text = String::from_utf8(bytes).map_err(|e| LoadError::Io {
         path: name.clone(),
-        message: format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
+        message: format!(
+            "not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ),
     })?;
     Ok(load_model_text(&name, text))
 }

@@ -36,7 +36,10 @@ pub fn run(args: Args) -> ExitCode {
                 println!("{l}");
             }
             if let Some(m) = &loaded.model {
-                let warnings = located.iter().filter(|l| l.severity == Severity::Warning).count();
+                let warnings = located
+                    .iter()
+                    .filter(|l| l.severity == Severity::Warning)
+                    .count();
                 let note = match warnings {
                     0 => String::new(),
                     1 => " (1 warning)".into(),
@@ -48,7 +51,10 @@ pub fn run(args: Args) -> ExitCode {
         all.extend(located);
     }
     if args.format == TextOrJson::Json {
-        println!("{}", serde_json::to_string_pretty(&all).expect("diagnostics serialise"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&all).expect("diagnostics serialise")
+        );
     }
     if io_failed {
         ExitCode::from(EXIT_USAGE)

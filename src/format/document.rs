@@ -210,11 +210,12 @@ pub struct ContactPoint {
 }
 
 /// Which curves a muscle's force comes from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum CurveSet {
     /// The curves the thesis's model used: tabulated active force–length, exponential passive,
     /// linear tendon.
+    #[default]
     Thesis,
     /// OpenSim's Thelen2003Muscle defaults.
     Thelen2003,
@@ -231,10 +232,11 @@ impl CurveSet {
 }
 
 /// The tendon model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum TendonModel {
     /// The tendon stretches with force (its curve from the curve set).
+    #[default]
     Compliant,
     /// The tendon keeps its slack length.
     Rigid,
@@ -336,7 +338,7 @@ pub enum PathElement {
     Origin(PathPoint),
     ViaPoint(PathPoint),
     Cylinder(Cylinder),
-    DoubleCylinder(DoubleCylinder),
+    DoubleCylinder(Box<DoubleCylinder>),
     Sphere(Sphere),
     Stub(Stub),
     Insertion(PathPoint),
@@ -380,9 +382,10 @@ pub struct PathPoint {
 
 /// The sense in which a path wraps about an obstacle's local z axis, seen from origin to
 /// insertion: `right` is a right-handed (counter-clockwise seen from +z) turn.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum WrapSense {
+    #[default]
     Right,
     Left,
 }
@@ -473,10 +476,11 @@ pub struct Stub {
 }
 
 /// Whether the subject pulls the humerus toward the shoulder or pushes it away.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Effort {
     /// Toward the glenohumeral joint (elevation, retraction).
+    #[default]
     Proximal,
     /// Away from it (depression, protraction).
     Distal,
@@ -581,10 +585,11 @@ pub struct Fixed {
 }
 
 /// What an angle measure is relative to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum AngleReference {
     /// The angle minus its value at the default pose (with the constraints solved).
+    #[default]
     Default,
     /// The angle as measured.
     Absolute,

@@ -44,13 +44,28 @@ pub enum PatchError {
     #[error("no muscle named '{0}' in the file")]
     NoSuchMuscle(String),
     #[error("muscle '{muscle}' has no <{element}> element to change")]
-    NoSuchParameter { muscle: String, element: &'static str },
-    #[error("muscle '{muscle}': the text of <{element}> is split by a comment or reference, so it cannot be replaced exactly")]
-    NotPlain { muscle: String, element: &'static str },
+    NoSuchParameter {
+        muscle: String,
+        element: &'static str,
+    },
+    #[error(
+        "muscle '{muscle}': the text of <{element}> is split by a comment or reference, so it cannot be replaced exactly"
+    )]
+    NotPlain {
+        muscle: String,
+        element: &'static str,
+    },
     #[error("muscle '{muscle}': new {element} {value} is not a finite number")]
-    NotFinite { muscle: String, element: &'static str, value: f64 },
+    NotFinite {
+        muscle: String,
+        element: &'static str,
+        value: f64,
+    },
     #[error("muscle '{muscle}': {element} is changed twice")]
-    Twice { muscle: String, element: &'static str },
+    Twice {
+        muscle: String,
+        element: &'static str,
+    },
 }
 
 impl fmt::Display for MuscleParameter {
@@ -60,10 +75,19 @@ impl fmt::Display for MuscleParameter {
 }
 
 /// Applies `changes` to `text`. A value equal to the one already written keeps its text.
-pub fn patch_muscle_parameters(text: &str, changes: &[ParameterChange]) -> Result<String, PatchError> {
+pub fn patch_muscle_parameters(
+    text: &str,
+    changes: &[ParameterChange],
+) -> Result<String, PatchError> {
     let mut diags = Diagnostics::default();
     let root = xml::parse(text, &mut diags).ok_or_else(|| {
-        PatchError::Unreadable(diags.items.first().map(|d| d.message.clone()).unwrap_or_default())
+        PatchError::Unreadable(
+            diags
+                .items
+                .first()
+                .map(|d| d.message.clone())
+                .unwrap_or_default(),
+        )
     })?;
     let muscles: Vec<&Element> = root
         .children_named("Muscles")
@@ -73,22 +97,41 @@ pub fn patch_muscle_parameters(text: &str, changes: &[ParameterChange]) -> Resul
     for change in changes {
         let element = change.parameter.element_name();
         if !change.value.is_finite() {
-            return Err(PatchError::NotFinite { muscle: change.muscle.clone(), element, value: change.value });
+            return Err(PatchError::NotFinite {
+                muscle: change.muscle.clone(),
+                element,
+                value: change.value,
+            });
         }
         let muscle = muscles
             .iter()
-            .find(|m| m.attribute("name").is_some_and(|a| a.value == change.muscle))
+            .find(|m| {
+                m.attribute("name")
+                    .is_some_and(|a| a.value == change.muscle)
+            })
             .ok_or_else(|| PatchError::NoSuchMuscle(change.muscle.clone()))?;
-        let el = muscle
-            .children_named(element)
-            .next()
-            .ok_or_else(|| PatchError::NoSuchParameter { muscle: change.muscle.clone(), element })?;
+        let el =
+            muscle
+                .children_named(element)
+                .next()
+                .ok_or_else(|| PatchError::NoSuchParameter {
+                    muscle: change.muscle.clone(),
+                    element,
+                })?;
         let span = match el.text_span {
             Some(s) if el.text_is_plain => s,
-            _ => return Err(PatchError::NotPlain { muscle: change.muscle.clone(), element }),
+            _ => {
+                return Err(PatchError::NotPlain {
+                    muscle: change.muscle.clone(),
+                    element,
+                });
+            }
         };
         if edits.iter().any(|(s, _)| *s == span) {
-            return Err(PatchError::Twice { muscle: change.muscle.clone(), element });
+            return Err(PatchError::Twice {
+                muscle: change.muscle.clone(),
+                element,
+            });
         }
         let unchanged = text[span.start..span.end].parse::<f64>().ok() == Some(change.value);
         if !unchanged {

@@ -6,10 +6,11 @@
 //! problems are reported too.
 
 use super::document::*;
-use super::spanned::{At, Spanned};
+use super::spanned::{At, OrPoison, Spanned};
 use super::value::Value;
 use super::xml::{self, Element};
-use crate::diagnostic::{Diagnostics, Span, expected_one_of};
+use crate::diagnostic::{Diagnostics, Span, expected_one_of, suggestion};
+use std::collections::HashSet;
 
 /// Largest model file read, bytes. The default shoulder model is ~40 kB.
 pub const MAX_FILE_BYTES: usize = 16 * 1024 * 1024;
@@ -29,13 +30,20 @@ pub fn read_document(text: &str, diags: &mut Diagnostics) -> Option<Document> {
         return None;
     }
     let root = xml::parse(text, diags)?;
-    let mut r = Reader { src: text, d: diags };
+    let mut r = Reader {
+        src: text,
+        d: diags,
+        suggested: HashSet::new(),
+    };
     r.document(&root)
 }
 
 struct Reader<'a> {
     src: &'a str,
     d: &'a mut Diagnostics,
+    /// (element start, name) pairs already offered as "did you mean"; a missing required part
+    /// of that name is then not reported a second time.
+    suggested: HashSet<(usize, String)>,
 }
 
 /// The attributes and child elements an element may have.
@@ -52,6 +60,9 @@ impl Reader<'_> {
                 let hint = if shape.children.contains(&a.name.as_str()) {
                     format!("`{}` is a child element here, not an attribute", a.name)
                 } else {
+                    if let Some(s) = suggestion(&a.name, shape.attributes.iter().copied()) {
+                        self.suggested.insert((el.span.start, s.to_string()));
+                    }
                     expected_one_of(&a.name, shape.attributes)
                 };
                 self.d.error(
@@ -65,6 +76,9 @@ impl Reader<'_> {
                 let hint = if shape.attributes.contains(&c.name.as_str()) {
                     format!("`{}` is an attribute here, not a child element", c.name)
                 } else {
+                    if let Some(s) = suggestion(&c.name, shape.children.iter().copied()) {
+                        self.suggested.insert((el.span.start, s.to_string()));
+                    }
                     expected_one_of(&c.name, shape.children)
                 };
                 self.d.error(
@@ -76,7 +90,10 @@ impl Reader<'_> {
         if !text_allowed && let Some(t) = el.first_text {
             self.d.error(
                 t,
-                format!("{what}: unexpected text; <{}> holds only elements and attributes", el.name),
+                format!(
+                    "{what}: unexpected text; <{}> holds only elements and attributes",
+                    el.name
+                ),
             );
         }
     }
@@ -93,24 +110,56 @@ impl Reader<'_> {
                     }
                     _ => span,
                 };
-                let unit = if unit.is_empty() { String::new() } else { format!(" in {unit}") };
-                self.d.error(at, format!("{what}: expected {}{unit}; {reason}", T::EXPECTED));
+                let unit = if unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" in {unit}")
+                };
+                self.d.error(
+                    at,
+                    format!("{what}: expected {}{unit}; {reason}", T::EXPECTED),
+                );
                 None
             }
         }
     }
 
-    fn attr<T: Value>(&mut self, el: &Element, name: &str, what: &str, unit: &str) -> Option<Spanned<T>> {
+    fn attr<T: Value>(
+        &mut self,
+        el: &Element,
+        name: &str,
+        what: &str,
+        unit: &str,
+    ) -> Option<Spanned<T>> {
         let a = el.attribute(name)?;
         let label = format!("{what}: attribute `{name}`");
-        self.value(&a.value, a.value_span, &label, unit)
-            .map(|v| Spanned::new(v, a.value_span))
+        Some(match self.value(&a.value, a.value_span, &label, unit) {
+            Some(v) => Spanned::new(v, a.value_span),
+            None => Spanned::poisoned(),
+        })
     }
 
     /// A required attribute; `None` after reporting when it is missing or bad.
-    fn req_attr<T: Value>(&mut self, el: &Element, name: &str, what: &str, unit: &str) -> Option<Spanned<T>> {
+    fn req_attr<T: Value>(
+        &mut self,
+        el: &Element,
+        name: &str,
+        what: &str,
+        unit: &str,
+    ) -> Option<Spanned<T>> {
         if el.attribute(name).is_none() {
-            let unit = if unit.is_empty() { String::new() } else { format!(" in {unit}") };
+            // `radiuss` was already reported with "did you mean `radius`?".
+            // Also when it was written as a child element (reported as "is an attribute here").
+            if self.suggested.contains(&(el.span.start, name.to_string()))
+                || el.children_named(name).next().is_some()
+            {
+                return None;
+            }
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" in {unit}")
+            };
             self.d.error(
                 el.span,
                 format!("{what}: missing attribute `{name}` ({}{unit})", T::EXPECTED),
@@ -133,10 +182,17 @@ impl Reader<'_> {
         first
     }
 
-    fn req_single<'e>(&mut self, el: &'e Element, name: &'e str, what: &str, expected: &str) -> Option<&'e Element> {
+    fn req_single<'e>(
+        &mut self,
+        el: &'e Element,
+        name: &'e str,
+        what: &str,
+        expected: &str,
+    ) -> Option<&'e Element> {
         let found = self.single(el, name, what);
-        if found.is_none() {
-            self.d.error(el.span, format!("{what}: missing <{name}> ({expected})"));
+        if found.is_none() && !self.suggested.contains(&(el.span.start, name.to_string())) {
+            self.d
+                .error(el.span, format!("{what}: missing <{name}> ({expected})"));
         }
         found
     }
@@ -144,22 +200,52 @@ impl Reader<'_> {
     /// The text of a value element such as `<mass>1.2</mass>`, which has no attributes.
     fn text_value<T: Value>(&mut self, el: &Element, what: &str, unit: &str) -> Option<Spanned<T>> {
         let label = format!("{what}: <{}>", el.name);
-        self.check_shape(el, &label, &Shape { attributes: &[], children: &[] }, true);
+        self.check_shape(
+            el,
+            &label,
+            &Shape {
+                attributes: &[],
+                children: &[],
+            },
+            true,
+        );
         self.element_text(el, &label, unit)
     }
 
-    fn element_text<T: Value>(&mut self, el: &Element, label: &str, unit: &str) -> Option<Spanned<T>> {
+    fn element_text<T: Value>(
+        &mut self,
+        el: &Element,
+        label: &str,
+        unit: &str,
+    ) -> Option<Spanned<T>> {
         let span = el.value_span();
         let text = el.text.trim().to_string();
+        if el.bad_reference {
+            return None; // the unresolved reference is the error
+        }
         if el.text_span.is_none() {
-            let unit = if unit.is_empty() { String::new() } else { format!(" in {unit}") };
-            self.d.error(el.span, format!("{label}: empty; expected {}{unit}", T::EXPECTED));
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" in {unit}")
+            };
+            self.d.error(
+                el.span,
+                format!("{label}: empty; expected {}{unit}", T::EXPECTED),
+            );
             return None;
         }
-        self.value(&text, span, label, unit).map(|v| Spanned::new(v, span))
+        self.value(&text, span, label, unit)
+            .map(|v| Spanned::new(v, span))
     }
 
-    fn opt_text<T: Value>(&mut self, el: &Element, name: &'static str, what: &str, unit: &str) -> Option<Spanned<T>> {
+    fn opt_text<T: Value>(
+        &mut self,
+        el: &Element,
+        name: &'static str,
+        what: &str,
+        unit: &str,
+    ) -> Option<Spanned<T>> {
         let c = self.single(el, name, what)?;
         self.text_value(c, what, unit)
     }
@@ -183,8 +269,14 @@ impl Reader<'_> {
             &Shape {
                 attributes: &["name", "format"],
                 children: &[
-                    "credits", "gravity", "Bodies", "Joints", "Coordinates", "Constraints",
-                    "Muscles", "Protocols",
+                    "credits",
+                    "gravity",
+                    "Bodies",
+                    "Joints",
+                    "Coordinates",
+                    "Constraints",
+                    "Muscles",
+                    "Protocols",
                 ],
             },
             false,
@@ -196,17 +288,33 @@ impl Reader<'_> {
         {
             self.d.error(
                 f.span,
-                format!("<Model>: format {} is not supported; this model-tool reads format 1", f.value),
+                format!(
+                    "<Model>: format {} is not supported; this model-tool reads format 1",
+                    f.value
+                ),
             );
         }
         let credits = self.single(root, "credits", what).map(|c| {
-            self.check_shape(c, "<credits>", &Shape { attributes: &[], children: &[] }, true);
+            self.check_shape(
+                c,
+                "<credits>",
+                &Shape {
+                    attributes: &[],
+                    children: &[],
+                },
+                true,
+            );
             Spanned::new(c.text.trim().to_string(), c.value_span())
         });
         let gravity = self.opt_text::<Vec3>(root, "gravity", what, "m/s²");
 
         let bodies = match self.req_single(root, "Bodies", what, "the model's bodies") {
-            Some(s) => self.section(s, "Body", |r, e| r.body(e)),
+            Some(s) => {
+                let any_ground = s
+                    .children_named("Body")
+                    .any(|b| b.attribute("ground").is_some());
+                self.section(s, "Body", |r, e| r.body(e, any_ground))
+            }
             None => Vec::new(),
         };
         let joints = match self.single(root, "Joints", what) {
@@ -223,7 +331,9 @@ impl Reader<'_> {
             }),
             None => Vec::new(),
         };
-        let muscles = self.single(root, "Muscles", what).map(|s| self.muscle_set(s));
+        let muscles = self
+            .single(root, "Muscles", what)
+            .map(|s| self.muscle_set(s));
         let protocols = match self.single(root, "Protocols", what) {
             Some(s) => self.section(s, "Protocol", |r, e| r.protocol(e)),
             None => Vec::new(),
@@ -251,8 +361,18 @@ impl Reader<'_> {
         mut read: impl FnMut(&mut Self, &Element) -> Option<T>,
     ) -> Vec<T> {
         let what = format!("<{}>", el.name);
-        self.check_shape(el, &what, &Shape { attributes: &[], children: &[item] }, false);
-        el.children_named(item).filter_map(|c| read(self, c)).collect()
+        self.check_shape(
+            el,
+            &what,
+            &Shape {
+                attributes: &[],
+                children: &[item],
+            },
+            false,
+        );
+        el.children_named(item)
+            .filter_map(|c| read(self, c))
+            .collect()
     }
 
     /// `<Tag name="…">` label for messages, read leniently (the name is checked separately).
@@ -263,7 +383,8 @@ impl Reader<'_> {
         }
     }
 
-    fn body(&mut self, el: &Element) -> Option<Body> {
+    /// A body; `any_ground` says whether some body of the file is marked as the ground.
+    fn body(&mut self, el: &Element, any_ground: bool) -> Option<Body> {
         let what = Self::label(el, "body");
         self.check_shape(
             el,
@@ -287,6 +408,52 @@ impl Reader<'_> {
             .children_named("Marker")
             .filter_map(|c| self.marker(c, &what))
             .collect();
+        // The ground is fixed and has no inertia; every other body needs all of it.
+        const INERTIAL: [&str; 3] = ["mass", "mass_center", "inertia"];
+        match ground.as_ref().map(|g| (g.is_poisoned(), g.value)) {
+            Some((true, _)) => {}
+            Some((false, true)) => {
+                let given: Vec<&Element> = el
+                    .children
+                    .iter()
+                    .filter(|c| INERTIAL.contains(&c.name.as_str()) || c.name == "PointMass")
+                    .collect();
+                if let Some(first) = given.first() {
+                    let names = given
+                        .iter()
+                        .map(|c| format!("<{}>", c.name))
+                        .collect::<Vec<_>>()
+                        .join(", ");
+                    self.d.error(
+                        first.span,
+                        format!("{what}: the ground body is fixed and takes no {names}"),
+                    );
+                }
+            }
+            _ => {
+                let missing: Vec<&str> = INERTIAL
+                    .into_iter()
+                    .filter(|n| {
+                        el.children_named(n).next().is_none()
+                            && !self.suggested.contains(&(el.span.start, n.to_string()))
+                    })
+                    .collect();
+                if !missing.is_empty() {
+                    let names = missing
+                        .iter()
+                        .map(|n| format!("<{n}>"))
+                        .collect::<Vec<_>>()
+                        .join(", ");
+                    let hint = if any_ground {
+                        "every body but the ground needs mass (kg), mass_center (m) and inertia (kg·m²)"
+                    } else {
+                        "every body but the ground needs them; if this is the fixed body, mark it ground=\"true\""
+                    };
+                    self.d
+                        .error(el.span, format!("{what}: missing {names}; {hint}"));
+                }
+            }
+        }
         Some(Body {
             name: name?,
             ground,
@@ -304,21 +471,41 @@ impl Reader<'_> {
         self.check_shape(
             el,
             &what,
-            &Shape { attributes: &["name", "location", "mass"], children: &[] },
+            &Shape {
+                attributes: &["name", "location", "mass"],
+                children: &[],
+            },
             false,
         );
         let name = self.req_attr::<String>(el, "name", &what, "");
         let location = self.req_attr::<Vec3>(el, "location", &what, "m");
         let mass = self.req_attr::<f64>(el, "mass", &what, "kg");
-        Some(PointMass { name: name?, location: location?, mass: mass?, at: At(el.span) })
+        Some(PointMass {
+            name: name?,
+            location: location.or_poison(),
+            mass: mass.or_poison(),
+            at: At(el.span),
+        })
     }
 
     fn marker(&mut self, el: &Element, owner: &str) -> Option<Marker> {
         let what = format!("{owner}: {}", Self::label(el, "marker"));
-        self.check_shape(el, &what, &Shape { attributes: &["name", "location"], children: &[] }, false);
+        self.check_shape(
+            el,
+            &what,
+            &Shape {
+                attributes: &["name", "location"],
+                children: &[],
+            },
+            false,
+        );
         let name = self.req_attr::<String>(el, "name", &what, "");
         let location = self.req_attr::<Vec3>(el, "location", &what, "m");
-        Some(Marker { name: name?, location: location?, at: At(el.span) })
+        Some(Marker {
+            name: name?,
+            location: location.or_poison(),
+            at: At(el.span),
+        })
     }
 
     fn joint(&mut self, el: &Element) -> Option<Joint> {
@@ -327,7 +514,13 @@ impl Reader<'_> {
             el,
             &what,
             &Shape {
-                attributes: &["name", "parent", "child", "location_in_parent", "orientation_in_parent"],
+                attributes: &[
+                    "name",
+                    "parent",
+                    "child",
+                    "location_in_parent",
+                    "orientation_in_parent",
+                ],
                 children: &["Rotation"],
             },
             false,
@@ -336,22 +529,35 @@ impl Reader<'_> {
         let parent = self.req_attr::<String>(el, "parent", &what, "");
         let child = self.req_attr::<String>(el, "child", &what, "");
         let location_in_parent = self.req_attr::<Vec3>(el, "location_in_parent", &what, "m");
-        let orientation_in_parent = self.attr::<Orientation>(el, "orientation_in_parent", &what, "rad");
+        let orientation_in_parent =
+            self.attr::<Orientation>(el, "orientation_in_parent", &what, "rad");
         let rotations = el
             .children_named("Rotation")
             .filter_map(|c| {
                 let w = format!("{what}: <Rotation>");
-                self.check_shape(c, &w, &Shape { attributes: &["coordinate", "axis"], children: &[] }, false);
+                self.check_shape(
+                    c,
+                    &w,
+                    &Shape {
+                        attributes: &["coordinate", "axis"],
+                        children: &[],
+                    },
+                    false,
+                );
                 let coordinate = self.req_attr::<String>(c, "coordinate", &w, "");
                 let axis = self.req_attr::<Vec3>(c, "axis", &w, "");
-                Some(Rotation { coordinate: coordinate?, axis: axis?, at: At(c.span) })
+                Some(Rotation {
+                    coordinate: coordinate.or_poison(),
+                    axis: axis.or_poison(),
+                    at: At(c.span),
+                })
             })
             .collect();
         Some(Joint {
             name: name?,
-            parent: parent?,
-            child: child?,
-            location_in_parent: location_in_parent?,
+            parent: parent.or_poison(),
+            child: child.or_poison(),
+            location_in_parent: location_in_parent.or_poison(),
             orientation_in_parent,
             rotations,
             at: At(el.span),
@@ -363,7 +569,10 @@ impl Reader<'_> {
         self.check_shape(
             el,
             &what,
-            &Shape { attributes: &["name", "default", "min", "max", "locked"], children: &[] },
+            &Shape {
+                attributes: &["name", "default", "min", "max", "locked"],
+                children: &[],
+            },
             false,
         );
         let name = self.req_attr::<String>(el, "name", &what, "");
@@ -373,9 +582,9 @@ impl Reader<'_> {
         let locked = self.attr::<bool>(el, "locked", &what, "");
         Some(Coordinate {
             name: name?,
-            default: default?,
-            min: min?,
-            max: max?,
+            default: default.or_poison(),
+            min: min.or_poison(),
+            max: max.or_poison(),
             locked,
             at: At(el.span),
         })
@@ -387,7 +596,14 @@ impl Reader<'_> {
             el,
             &what,
             &Shape {
-                attributes: &["name", "body", "center", "radii", "orientation", "dependent"],
+                attributes: &[
+                    "name",
+                    "body",
+                    "center",
+                    "radii",
+                    "orientation",
+                    "dependent",
+                ],
                 children: &["Point"],
             },
             false,
@@ -402,11 +618,24 @@ impl Reader<'_> {
             .children_named("Point")
             .filter_map(|c| {
                 let w = format!("{what}: {}", Self::label(c, "point"));
-                self.check_shape(c, &w, &Shape { attributes: &["name", "body", "location"], children: &[] }, false);
+                self.check_shape(
+                    c,
+                    &w,
+                    &Shape {
+                        attributes: &["name", "body", "location"],
+                        children: &[],
+                    },
+                    false,
+                );
                 let name = self.req_attr::<String>(c, "name", &w, "");
                 let body = self.req_attr::<String>(c, "body", &w, "");
                 let location = self.req_attr::<Vec3>(c, "location", &w, "m");
-                Some(ContactPoint { name: name?, body: body?, location: location?, at: At(c.span) })
+                Some(ContactPoint {
+                    name: name?,
+                    body: body.or_poison(),
+                    location: location.or_poison(),
+                    at: At(c.span),
+                })
             })
             .collect();
         if el.children_named("Point").count() < 2 {
@@ -417,11 +646,11 @@ impl Reader<'_> {
         }
         Some(EllipsoidContact {
             name: name?,
-            body: body?,
-            center: center?,
-            radii: radii?,
+            body: body.or_poison(),
+            center: center.or_poison(),
+            radii: radii.or_poison(),
             orientation,
-            dependent: dependent?,
+            dependent: dependent.or_poison(),
             points,
             at: At(el.span),
         })
@@ -443,7 +672,10 @@ impl Reader<'_> {
             curves: self.attr(el, "curves", what, ""),
             tendon_strain_at_fom: self.attr(el, "tendon_strain_at_fom", what, ""),
             tendon: self.attr(el, "tendon", what, ""),
-            muscles: el.children_named("Muscle").filter_map(|c| self.muscle(c)).collect(),
+            muscles: el
+                .children_named("Muscle")
+                .filter_map(|c| self.muscle(c))
+                .collect(),
             at: At(el.span),
         }
     }
@@ -454,11 +686,26 @@ impl Reader<'_> {
             el,
             &what,
             &Shape {
-                attributes: &["name", "max_stress", "curves", "tendon_strain_at_fom", "tendon"],
+                attributes: &[
+                    "name",
+                    "max_stress",
+                    "curves",
+                    "tendon_strain_at_fom",
+                    "tendon",
+                ],
                 children: &[
-                    "Origin", "ViaPoint", "Cylinder", "DoubleCylinder", "Sphere", "Stub",
-                    "Insertion", "optimal_fiber_length", "tendon_slack_length", "volume",
-                    "max_isometric_force", "pennation_angle",
+                    "Origin",
+                    "ViaPoint",
+                    "Cylinder",
+                    "DoubleCylinder",
+                    "Sphere",
+                    "Stub",
+                    "Insertion",
+                    "optimal_fiber_length",
+                    "tendon_slack_length",
+                    "volume",
+                    "max_isometric_force",
+                    "pennation_angle",
                 ],
             },
             false,
@@ -480,7 +727,9 @@ impl Reader<'_> {
                 format!("{what}: missing <volume> (m³) or <max_isometric_force> (N); give one"),
             ),
             (true, true) => self.d.error(
-                el.children_named("max_isometric_force").next().map_or(el.span, |c| c.span),
+                el.children_named("max_isometric_force")
+                    .next()
+                    .map_or(el.span, |c| c.span),
                 format!("{what}: give <volume> or <max_isometric_force>, not both"),
             ),
             _ => {}
@@ -504,20 +753,42 @@ impl Reader<'_> {
 
     /// The path elements in document order, with the order rules checked.
     fn path(&mut self, el: &Element, what: &str) -> Option<Vec<PathElement>> {
-        const PATH: [&str; 7] = ["Origin", "ViaPoint", "Cylinder", "DoubleCylinder", "Sphere", "Stub", "Insertion"];
-        let nodes: Vec<&Element> = el.children.iter().filter(|c| PATH.contains(&c.name.as_str())).collect();
+        const PATH: [&str; 7] = [
+            "Origin",
+            "ViaPoint",
+            "Cylinder",
+            "DoubleCylinder",
+            "Sphere",
+            "Stub",
+            "Insertion",
+        ];
+        let nodes: Vec<&Element> = el
+            .children
+            .iter()
+            .filter(|c| PATH.contains(&c.name.as_str()))
+            .collect();
         let mut ok = true;
         let count = |n: &str| nodes.iter().filter(|c| c.name == n).count();
         for (end, place) in [("Origin", "first"), ("Insertion", "last")] {
             match count(end) {
                 0 => {
-                    self.d.error(el.span, format!("{what}: missing <{end}> (the path's {place} point)"));
+                    self.d.error(
+                        el.span,
+                        format!("{what}: missing <{end}> (the path's {place} point)"),
+                    );
                     ok = false;
                 }
                 1 => {}
                 _ => {
-                    let extra = nodes.iter().filter(|c| c.name == end).nth(1).expect("counted");
-                    self.d.error(extra.span, format!("{what}: more than one <{end}>; a path has one"));
+                    let extra = nodes
+                        .iter()
+                        .filter(|c| c.name == end)
+                        .nth(1)
+                        .expect("counted");
+                    self.d.error(
+                        extra.span,
+                        format!("{what}: more than one <{end}>; a path has one"),
+                    );
                     ok = false;
                 }
             }
@@ -526,19 +797,37 @@ impl Reader<'_> {
             && first.name != "Origin"
             && count("Origin") == 1
         {
-            self.d.error(first.span, format!("{what}: <{}> before <Origin>; the path starts at <Origin>", first.name));
+            self.d.error(
+                first.span,
+                format!(
+                    "{what}: <{}> before <Origin>; the path starts at <Origin>",
+                    first.name
+                ),
+            );
         }
         if let Some(last) = nodes.last()
             && last.name != "Insertion"
             && count("Insertion") == 1
         {
-            self.d.error(last.span, format!("{what}: <{}> after <Insertion>; the path ends at <Insertion>", last.name));
+            self.d.error(
+                last.span,
+                format!(
+                    "{what}: <{}> after <Insertion>; the path ends at <Insertion>",
+                    last.name
+                ),
+            );
         }
-        let obstacles: Vec<&&Element> = nodes.iter().filter(|c| !matches!(c.name.as_str(), "Origin" | "ViaPoint" | "Insertion")).collect();
+        let obstacles: Vec<&&Element> = nodes
+            .iter()
+            .filter(|c| !matches!(c.name.as_str(), "Origin" | "ViaPoint" | "Insertion"))
+            .collect();
         if obstacles.len() > 1 {
             self.d.error(
                 obstacles[1].span,
-                format!("{what}: a second obstacle <{}>; a path has at most one obstacle set", obstacles[1].name),
+                format!(
+                    "{what}: a second obstacle <{}>; a path has at most one obstacle set",
+                    obstacles[1].name
+                ),
             );
         }
         let mut path = Vec::new();
@@ -548,7 +837,9 @@ impl Reader<'_> {
                 "ViaPoint" => self.path_point(node, what).map(PathElement::ViaPoint),
                 "Insertion" => self.path_point(node, what).map(PathElement::Insertion),
                 "Cylinder" => self.cylinder(node, what).map(PathElement::Cylinder),
-                "DoubleCylinder" => self.double_cylinder(node, what).map(PathElement::DoubleCylinder),
+                "DoubleCylinder" => self
+                    .double_cylinder(node, what)
+                    .map(|d| PathElement::DoubleCylinder(Box::new(d))),
                 "Sphere" => self.sphere(node, what).map(PathElement::Sphere),
                 "Stub" => self.stub(node, what).map(PathElement::Stub),
                 _ => unreachable!("filtered above"),
@@ -563,10 +854,22 @@ impl Reader<'_> {
 
     fn path_point(&mut self, el: &Element, owner: &str) -> Option<PathPoint> {
         let what = format!("{owner}: <{}>", el.name);
-        self.check_shape(el, &what, &Shape { attributes: &["body", "location"], children: &[] }, false);
+        self.check_shape(
+            el,
+            &what,
+            &Shape {
+                attributes: &["body", "location"],
+                children: &[],
+            },
+            false,
+        );
         let body = self.req_attr::<String>(el, "body", &what, "");
         let location = self.req_attr::<Vec3>(el, "location", &what, "m");
-        Some(PathPoint { body: body?, location: location?, at: At(el.span) })
+        Some(PathPoint {
+            body: body.or_poison(),
+            location: location.or_poison(),
+            at: At(el.span),
+        })
     }
 
     fn cylinder(&mut self, el: &Element, owner: &str) -> Option<Cylinder> {
@@ -574,7 +877,17 @@ impl Reader<'_> {
         self.check_shape(
             el,
             &what,
-            &Shape { attributes: &["body", "location", "orientation", "radius", "length", "wrap"], children: &[] },
+            &Shape {
+                attributes: &[
+                    "body",
+                    "location",
+                    "orientation",
+                    "radius",
+                    "length",
+                    "wrap",
+                ],
+                children: &[],
+            },
             false,
         );
         let body = self.req_attr::<String>(el, "body", &what, "");
@@ -584,24 +897,36 @@ impl Reader<'_> {
         let length = self.attr::<f64>(el, "length", &what, "m");
         let wrap = self.req_attr::<WrapSense>(el, "wrap", &what, "");
         Some(Cylinder {
-            body: body?,
-            location: location?,
+            body: body.or_poison(),
+            location: location.or_poison(),
             orientation,
-            radius: radius?,
+            radius: radius.or_poison(),
             length,
-            wrap: wrap?,
+            wrap: wrap.or_poison(),
             at: At(el.span),
         })
     }
 
     fn double_cylinder(&mut self, el: &Element, owner: &str) -> Option<DoubleCylinder> {
         let what = format!("{owner}: <DoubleCylinder>");
-        self.check_shape(el, &what, &Shape { attributes: &[], children: &["UCylinder", "VCylinder"] }, false);
+        self.check_shape(
+            el,
+            &what,
+            &Shape {
+                attributes: &[],
+                children: &["UCylinder", "VCylinder"],
+            },
+            false,
+        );
         let u = self.req_single(el, "UCylinder", &what, "the first cylinder the path wraps");
         let v = self.req_single(el, "VCylinder", &what, "the second cylinder the path wraps");
         let u = u.and_then(|u| self.cylinder(u, &what));
         let v = v.and_then(|v| self.cylinder(v, &what));
-        Some(DoubleCylinder { u_cylinder: u?, v_cylinder: v?, at: At(el.span) })
+        Some(DoubleCylinder {
+            u_cylinder: u?,
+            v_cylinder: v?,
+            at: At(el.span),
+        })
     }
 
     fn sphere(&mut self, el: &Element, owner: &str) -> Option<Sphere> {
@@ -609,7 +934,10 @@ impl Reader<'_> {
         self.check_shape(
             el,
             &what,
-            &Shape { attributes: &["body", "location", "orientation", "radius", "wrap"], children: &[] },
+            &Shape {
+                attributes: &["body", "location", "orientation", "radius", "wrap"],
+                children: &[],
+            },
             false,
         );
         let body = self.req_attr::<String>(el, "body", &what, "");
@@ -618,11 +946,11 @@ impl Reader<'_> {
         let radius = self.req_attr::<f64>(el, "radius", &what, "m");
         let wrap = self.req_attr::<WrapSense>(el, "wrap", &what, "");
         Some(Sphere {
-            body: body?,
-            location: location?,
+            body: body.or_poison(),
+            location: location.or_poison(),
             orientation,
-            radius: radius?,
-            wrap: wrap?,
+            radius: radius.or_poison(),
+            wrap: wrap.or_poison(),
             at: At(el.span),
         })
     }
@@ -643,11 +971,24 @@ impl Reader<'_> {
     fn parameter(&mut self, el: &Element, name: &str, what: &str) -> Option<Parameter> {
         let p = self.req_single(el, name, what, "a length in m")?;
         let label = format!("{what}: <{name}>");
-        self.check_shape(p, &label, &Shape { attributes: &["min", "max"], children: &[] }, true);
+        self.check_shape(
+            p,
+            &label,
+            &Shape {
+                attributes: &["min", "max"],
+                children: &[],
+            },
+            true,
+        );
         let value = self.element_text::<f64>(p, &label, "m");
         let min = self.attr::<f64>(p, "min", &label, "m");
         let max = self.attr::<f64>(p, "max", &label, "m");
-        Some(Parameter { value: value?, min, max, at: At(p.span) })
+        Some(Parameter {
+            value: value.or_poison(),
+            min,
+            max,
+            at: At(p.span),
+        })
     }
 
     fn protocol(&mut self, el: &Element) -> Option<Protocol> {
@@ -657,7 +998,14 @@ impl Reader<'_> {
             &what,
             &Shape {
                 attributes: &["name", "effort"],
-                children: &["Apparatus", "HumeralAxis", "AxialRotation", "Fixed", "Elevation", "Protraction"],
+                children: &[
+                    "Apparatus",
+                    "HumeralAxis",
+                    "AxialRotation",
+                    "Fixed",
+                    "Elevation",
+                    "Protraction",
+                ],
             },
             false,
         );
@@ -667,28 +1015,60 @@ impl Reader<'_> {
             .req_single(el, "Apparatus", &what, "where the apparatus holds the arm")
             .and_then(|c| {
                 let w = format!("{what}: <Apparatus>");
-                self.check_shape(c, &w, &Shape { attributes: &["body", "location"], children: &[] }, false);
+                self.check_shape(
+                    c,
+                    &w,
+                    &Shape {
+                        attributes: &["body", "location"],
+                        children: &[],
+                    },
+                    false,
+                );
                 let body = self.req_attr::<String>(c, "body", &w, "");
                 let location = self.req_attr::<Vec3>(c, "location", &w, "m");
-                Some(Apparatus { body: body?, location: location?, at: At(c.span) })
+                Some(Apparatus {
+                    body: body.or_poison(),
+                    location: location.or_poison(),
+                    at: At(c.span),
+                })
             });
         let humeral_axis = self
             .req_single(el, "HumeralAxis", &what, "the required humeral direction")
             .and_then(|c| {
                 let w = format!("{what}: <HumeralAxis>");
-                self.check_shape(c, &w, &Shape { attributes: &["joint", "direction"], children: &[] }, false);
+                self.check_shape(
+                    c,
+                    &w,
+                    &Shape {
+                        attributes: &["joint", "direction"],
+                        children: &[],
+                    },
+                    false,
+                );
                 let joint = self.req_attr::<String>(c, "joint", &w, "");
                 let direction = self.req_attr::<Vec3>(c, "direction", &w, "");
-                Some(HumeralAxis { joint: joint?, direction: direction?, at: At(c.span) })
+                Some(HumeralAxis {
+                    joint: joint.or_poison(),
+                    direction: direction.or_poison(),
+                    at: At(c.span),
+                })
             });
         let axial_rotation = self
-            .req_single(el, "AxialRotation", &what, "the required humeral axial rotation")
+            .req_single(
+                el,
+                "AxialRotation",
+                &what,
+                "the required humeral axial rotation",
+            )
             .and_then(|c| {
                 let w = format!("{what}: <AxialRotation>");
                 self.check_shape(
                     c,
                     &w,
-                    &Shape { attributes: &["medial", "lateral", "reference", "internal_rotation"], children: &[] },
+                    &Shape {
+                        attributes: &["medial", "lateral", "reference", "internal_rotation"],
+                        children: &[],
+                    },
                     false,
                 );
                 let medial = self.req_attr::<String>(c, "medial", &w, "");
@@ -696,9 +1076,9 @@ impl Reader<'_> {
                 let reference = self.req_attr::<Vec3>(c, "reference", &w, "");
                 let internal_rotation = self.attr::<f64>(c, "internal_rotation", &w, "rad");
                 Some(AxialRotation {
-                    medial: medial?,
-                    lateral: lateral?,
-                    reference: reference?,
+                    medial: medial.or_poison(),
+                    lateral: lateral.or_poison(),
+                    reference: reference.or_poison(),
                     internal_rotation,
                     at: At(c.span),
                 })
@@ -707,10 +1087,22 @@ impl Reader<'_> {
             .children_named("Fixed")
             .filter_map(|c| {
                 let w = format!("{what}: <Fixed>");
-                self.check_shape(c, &w, &Shape { attributes: &["coordinate", "value"], children: &[] }, false);
+                self.check_shape(
+                    c,
+                    &w,
+                    &Shape {
+                        attributes: &["coordinate", "value"],
+                        children: &[],
+                    },
+                    false,
+                );
                 let coordinate = self.req_attr::<String>(c, "coordinate", &w, "");
                 let value = self.attr::<f64>(c, "value", &w, "rad");
-                Some(Fixed { coordinate: coordinate?, value, at: At(c.span) })
+                Some(Fixed {
+                    coordinate: coordinate.or_poison(),
+                    value,
+                    at: At(c.span),
+                })
             })
             .collect();
         let elevation = self
@@ -721,7 +1113,7 @@ impl Reader<'_> {
             .and_then(|c| self.angle_measure(c, &what));
         Some(Protocol {
             name: name?,
-            effort: effort?,
+            effort: effort.or_poison(),
             apparatus: apparatus?,
             humeral_axis: humeral_axis?,
             axial_rotation: axial_rotation?,
@@ -737,7 +1129,10 @@ impl Reader<'_> {
         self.check_shape(
             el,
             &what,
-            &Shape { attributes: &["from", "to", "zero", "toward", "reference"], children: &[] },
+            &Shape {
+                attributes: &["from", "to", "zero", "toward", "reference"],
+                children: &[],
+            },
             false,
         );
         let from = self.req_attr::<String>(el, "from", &what, "");
@@ -746,10 +1141,10 @@ impl Reader<'_> {
         let toward = self.req_attr::<Vec3>(el, "toward", &what, "");
         let reference = self.attr::<AngleReference>(el, "reference", &what, "");
         Some(AngleMeasure {
-            from: from?,
-            to: to?,
-            zero: zero?,
-            toward: toward?,
+            from: from.or_poison(),
+            to: to.or_poison(),
+            zero: zero.or_poison(),
+            toward: toward.or_poison(),
             reference,
             at: At(el.span),
         })

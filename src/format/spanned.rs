@@ -22,6 +22,22 @@ impl<T> Spanned<T> {
         Spanned { value, span }
     }
 
+    /// Stands in for a value that failed to read (already reported), so reading can go on
+    /// without a cascade of follow-on errors: rules stay silent about poisoned values.
+    pub fn poisoned() -> Self
+    where
+        T: Default,
+    {
+        Spanned {
+            value: T::default(),
+            span: Span::POISONED,
+        }
+    }
+
+    pub fn is_poisoned(&self) -> bool {
+        self.span == Span::POISONED
+    }
+
     /// A value made in code, with no place in a file.
     pub fn bare(value: T) -> Self {
         Spanned {
@@ -68,6 +84,17 @@ impl<T: JsonSchema> JsonSchema for Spanned<T> {
     }
     fn json_schema(generator: &mut SchemaGenerator) -> Schema {
         T::json_schema(generator)
+    }
+}
+
+/// `.or_poison()`: the value, or a poisoned stand-in when it could not be read.
+pub trait OrPoison<T> {
+    fn or_poison(self) -> Spanned<T>;
+}
+
+impl<T: Default> OrPoison<T> for Option<Spanned<T>> {
+    fn or_poison(self) -> Spanned<T> {
+        self.unwrap_or_else(Spanned::poisoned)
     }
 }
 

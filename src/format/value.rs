@@ -7,11 +7,14 @@
 use super::document::{AngleReference, CurveSet, Effort, TendonModel, WrapSense};
 
 /// A value type that can be read from the text of an attribute or element.
-pub trait Value: Sized {
+/// Why a text is not a value, and the byte range of the offending token in the text if known.
+pub type ValueError = (String, Option<(usize, usize)>);
+
+pub trait Value: Sized + Default {
     /// What the value should look like, for messages ("a number", "3 numbers `x y z`").
     const EXPECTED: &'static str;
     /// Parses `text`; on failure, the reason and the byte range of the offending token in `text`.
-    fn parse(text: &str) -> Result<Self, (String, Option<(usize, usize)>)>;
+    fn parse(text: &str) -> Result<Self, ValueError>;
 }
 
 /// One number token: optional sign, digits with an optional point, optional exponent.
@@ -90,7 +93,7 @@ fn tokens(text: &str) -> Vec<(usize, &str)> {
     out
 }
 
-fn numbers<const N: usize>(text: &str) -> Result<[f64; N], (String, Option<(usize, usize)>)> {
+fn numbers<const N: usize>(text: &str) -> Result<[f64; N], ValueError> {
     let toks = tokens(text);
     if toks.len() != N {
         return Err((format!("found {} number(s)", toks.len()), None));
@@ -104,7 +107,7 @@ fn numbers<const N: usize>(text: &str) -> Result<[f64; N], (String, Option<(usiz
 
 impl Value for f64 {
     const EXPECTED: &'static str = "a finite number";
-    fn parse(text: &str) -> Result<Self, (String, Option<(usize, usize)>)> {
+    fn parse(text: &str) -> Result<Self, ValueError> {
         let t = text.trim();
         if t.is_empty() {
             return Err(("the value is empty".into(), None));
@@ -116,21 +119,21 @@ impl Value for f64 {
 
 impl Value for [f64; 3] {
     const EXPECTED: &'static str = "3 numbers `x y z`";
-    fn parse(text: &str) -> Result<Self, (String, Option<(usize, usize)>)> {
+    fn parse(text: &str) -> Result<Self, ValueError> {
         numbers::<3>(text)
     }
 }
 
 impl Value for [f64; 6] {
     const EXPECTED: &'static str = "6 numbers `xx yy zz xy xz yz`";
-    fn parse(text: &str) -> Result<Self, (String, Option<(usize, usize)>)> {
+    fn parse(text: &str) -> Result<Self, ValueError> {
         numbers::<6>(text)
     }
 }
 
 impl Value for u32 {
     const EXPECTED: &'static str = "a whole number";
-    fn parse(text: &str) -> Result<Self, (String, Option<(usize, usize)>)> {
+    fn parse(text: &str) -> Result<Self, ValueError> {
         let t = text.trim();
         t.parse()
             .map_err(|_| (format!("`{t}` is not a whole number"), None))
@@ -139,7 +142,7 @@ impl Value for u32 {
 
 impl Value for bool {
     const EXPECTED: &'static str = "`true` or `false`";
-    fn parse(text: &str) -> Result<Self, (String, Option<(usize, usize)>)> {
+    fn parse(text: &str) -> Result<Self, ValueError> {
         match text.trim() {
             "true" => Ok(true),
             "false" => Ok(false),
@@ -150,7 +153,7 @@ impl Value for bool {
 
 impl Value for String {
     const EXPECTED: &'static str = "a name";
-    fn parse(text: &str) -> Result<Self, (String, Option<(usize, usize)>)> {
+    fn parse(text: &str) -> Result<Self, ValueError> {
         let t = text.trim();
         if t.is_empty() {
             Err(("the name is empty".into(), None))
@@ -162,8 +165,11 @@ impl Value for String {
 
 impl Value for Vec<String> {
     const EXPECTED: &'static str = "space-separated names";
-    fn parse(text: &str) -> Result<Self, (String, Option<(usize, usize)>)> {
-        let names: Vec<String> = tokens(text).into_iter().map(|(_, t)| t.to_string()).collect();
+    fn parse(text: &str) -> Result<Self, ValueError> {
+        let names: Vec<String> = tokens(text)
+            .into_iter()
+            .map(|(_, t)| t.to_string())
+            .collect();
         if names.is_empty() {
             Err(("the list is empty".into(), None))
         } else {
@@ -176,7 +182,7 @@ macro_rules! keyword_value {
     ($ty:ty, $expected:literal, [$($name:literal => $variant:expr),+]) => {
         impl Value for $ty {
             const EXPECTED: &'static str = $expected;
-            fn parse(text: &str) -> Result<Self, (String, Option<(usize, usize)>)> {
+            fn parse(text: &str) -> Result<Self, ValueError> {
                 match text.trim() {
                     $($name => Ok($variant),)+
                     t => {
@@ -212,7 +218,10 @@ mod tests {
         for ok in ["0", "-1", "+1", ".5", "5.", "1e-3", "2.5E+2", "-0"] {
             assert!(parse_number(ok).is_ok(), "{ok}");
         }
-        for bad in ["nan", "NaN", "inf", "-inf", "Infinity", "1e400", "abc", "1.2kg", "", "e5", "1e", "0x10", "1_0"] {
+        for bad in [
+            "nan", "NaN", "inf", "-inf", "Infinity", "1e400", "abc", "1.2kg", "", "e5", "1e",
+            "0x10", "1_0",
+        ] {
             assert!(parse_number(bad).is_err(), "{bad}");
         }
         assert!(parse_number("1e400").unwrap_err().contains("out of range"));

@@ -70,7 +70,10 @@ impl ToText for Vec<String> {
 }
 impl<const N: usize> ToText for [f64; N] {
     fn to_text(&self) -> String {
-        self.iter().map(|&x| format_number(x)).collect::<Vec<_>>().join(" ")
+        self.iter()
+            .map(|&x| format_number(x))
+            .collect::<Vec<_>>()
+            .join(" ")
     }
 }
 macro_rules! keyword_text {
@@ -85,7 +88,9 @@ struct Tag {
 
 impl Tag {
     fn new(name: &str) -> Self {
-        Tag { text: format!("<{name}") }
+        Tag {
+            text: format!("<{name}"),
+        }
     }
     fn attr<T: ToText>(mut self, name: &str, v: &Spanned<T>) -> Self {
         let _ = write!(self.text, " {name}=\"{}\"", escape(&v.to_text()));
@@ -132,7 +137,13 @@ impl Out {
         }
     }
     /// A section such as `<Bodies>`; omitted when empty unless `always`.
-    fn section<T>(&mut self, name: &str, items: &[T], always: bool, mut each: impl FnMut(&mut Self, &T)) {
+    fn section<T>(
+        &mut self,
+        name: &str,
+        items: &[T],
+        always: bool,
+        mut each: impl FnMut(&mut Self, &T),
+    ) {
         if items.is_empty() {
             if always {
                 self.empty(Tag::new(name));
@@ -149,8 +160,15 @@ impl Out {
 
 /// The whole document as XML text, with an XML declaration.
 pub fn write_document(doc: &Document) -> String {
-    let mut o = Out { text: "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n".into(), depth: 0 };
-    o.open(Tag::new("Model").attr("name", &doc.name).attr("format", &doc.format));
+    let mut o = Out {
+        text: "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n".into(),
+        depth: 0,
+    };
+    o.open(
+        Tag::new("Model")
+            .attr("name", &doc.name)
+            .attr("format", &doc.format),
+    );
     o.opt_value("credits", &doc.credits);
     o.opt_value("gravity", &doc.gravity);
     o.section("Bodies", &doc.bodies, true, write_body);
@@ -190,8 +208,15 @@ pub fn write_document(doc: &Document) -> String {
 }
 
 fn write_body(o: &mut Out, b: &Body) {
-    let tag = Tag::new("Body").attr("name", &b.name).opt("ground", &b.ground);
-    if b.mass.is_none() && b.mass_center.is_none() && b.inertia.is_none() && b.point_masses.is_empty() && b.markers.is_empty() {
+    let tag = Tag::new("Body")
+        .attr("name", &b.name)
+        .opt("ground", &b.ground);
+    if b.mass.is_none()
+        && b.mass_center.is_none()
+        && b.inertia.is_none()
+        && b.point_masses.is_empty()
+        && b.markers.is_empty()
+    {
         return o.empty(tag);
     }
     o.open(tag);
@@ -199,10 +224,19 @@ fn write_body(o: &mut Out, b: &Body) {
     o.opt_value("mass_center", &b.mass_center);
     o.opt_value("inertia", &b.inertia);
     for p in &b.point_masses {
-        o.empty(Tag::new("PointMass").attr("name", &p.name).attr("location", &p.location).attr("mass", &p.mass));
+        o.empty(
+            Tag::new("PointMass")
+                .attr("name", &p.name)
+                .attr("location", &p.location)
+                .attr("mass", &p.mass),
+        );
     }
     for m in &b.markers {
-        o.empty(Tag::new("Marker").attr("name", &m.name).attr("location", &m.location));
+        o.empty(
+            Tag::new("Marker")
+                .attr("name", &m.name)
+                .attr("location", &m.location),
+        );
     }
     o.close("Body");
 }
@@ -219,7 +253,11 @@ fn write_joint(o: &mut Out, j: &Joint) {
     }
     o.open(tag);
     for r in &j.rotations {
-        o.empty(Tag::new("Rotation").attr("coordinate", &r.coordinate).attr("axis", &r.axis));
+        o.empty(
+            Tag::new("Rotation")
+                .attr("coordinate", &r.coordinate)
+                .attr("axis", &r.axis),
+        );
     }
     o.close("Joint");
 }
@@ -237,7 +275,12 @@ fn write_ellipsoid_contact(o: &mut Out, e: &EllipsoidContact) {
     }
     o.open(tag);
     for p in &e.points {
-        o.empty(Tag::new("Point").attr("name", &p.name).attr("body", &p.body).attr("location", &p.location));
+        o.empty(
+            Tag::new("Point")
+                .attr("name", &p.name)
+                .attr("body", &p.body)
+                .attr("location", &p.location),
+        );
     }
     o.close("EllipsoidContact");
 }
@@ -263,9 +306,12 @@ fn write_muscle(o: &mut Out, m: &Muscle) {
     );
     for e in &m.path {
         match e {
-            PathElement::Origin(p) | PathElement::ViaPoint(p) | PathElement::Insertion(p) => {
-                o.empty(Tag::new(e.element_name()).attr("body", &p.body).attr("location", &p.location))
-            }
+            PathElement::Origin(p) | PathElement::ViaPoint(p) | PathElement::Insertion(p) => o
+                .empty(
+                    Tag::new(e.element_name())
+                        .attr("body", &p.body)
+                        .attr("location", &p.location),
+                ),
             PathElement::Cylinder(c) => o.empty(cylinder_tag("Cylinder", c)),
             PathElement::DoubleCylinder(d) => {
                 o.open(Tag::new("DoubleCylinder"));
@@ -292,8 +338,15 @@ fn write_muscle(o: &mut Out, m: &Muscle) {
             ),
         }
     }
-    for (name, p) in [("optimal_fiber_length", &m.optimal_fiber_length), ("tendon_slack_length", &m.tendon_slack_length)] {
-        o.value(Tag::new(name).opt("min", &p.min).opt("max", &p.max), name, &p.value);
+    for (name, p) in [
+        ("optimal_fiber_length", &m.optimal_fiber_length),
+        ("tendon_slack_length", &m.tendon_slack_length),
+    ] {
+        o.value(
+            Tag::new(name).opt("min", &p.min).opt("max", &p.max),
+            name,
+            &p.value,
+        );
     }
     o.opt_value("volume", &m.volume);
     o.opt_value("max_isometric_force", &m.max_isometric_force);
@@ -302,8 +355,16 @@ fn write_muscle(o: &mut Out, m: &Muscle) {
 }
 
 fn write_protocol(o: &mut Out, p: &Protocol) {
-    o.open(Tag::new("Protocol").attr("name", &p.name).attr("effort", &p.effort));
-    o.empty(Tag::new("Apparatus").attr("body", &p.apparatus.body).attr("location", &p.apparatus.location));
+    o.open(
+        Tag::new("Protocol")
+            .attr("name", &p.name)
+            .attr("effort", &p.effort),
+    );
+    o.empty(
+        Tag::new("Apparatus")
+            .attr("body", &p.apparatus.body)
+            .attr("location", &p.apparatus.location),
+    );
     o.empty(
         Tag::new("HumeralAxis")
             .attr("joint", &p.humeral_axis.joint)
@@ -318,7 +379,11 @@ fn write_protocol(o: &mut Out, p: &Protocol) {
             .opt("internal_rotation", &a.internal_rotation),
     );
     for f in &p.fixed {
-        o.empty(Tag::new("Fixed").attr("coordinate", &f.coordinate).opt("value", &f.value));
+        o.empty(
+            Tag::new("Fixed")
+                .attr("coordinate", &f.coordinate)
+                .opt("value", &f.value),
+        );
     }
     for (name, m) in [("Elevation", &p.elevation), ("Protraction", &p.protraction)] {
         o.empty(
@@ -339,9 +404,26 @@ mod tests {
 
     #[test]
     fn numbers_read_back_exactly_and_stay_short() {
-        for x in [0.0, -0.0, 1.0, 0.1, 1.0 / 3.0, 206.0, 1e-12, 1e300, 5e-324, 123456.789, -2.5e-7, 1e16] {
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            0.1,
+            1.0 / 3.0,
+            206.0,
+            1e-12,
+            1e300,
+            5e-324,
+            123456.789,
+            -2.5e-7,
+            1e16,
+        ] {
             let s = format_number(x);
-            assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{x} -> {s}");
+            assert_eq!(
+                s.parse::<f64>().unwrap().to_bits(),
+                x.to_bits(),
+                "{x} -> {s}"
+            );
             assert!(s.len() <= 24, "{s}");
         }
         assert_eq!(format_number(0.30000000000000004), "0.30000000000000004");

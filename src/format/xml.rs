@@ -41,6 +41,8 @@ pub struct Element {
     pub text_is_plain: bool,
     /// Where the first non-blank text starts, for "unexpected text" messages.
     pub first_text: Option<Span>,
+    /// A reference in the text could not be resolved (already reported).
+    pub bad_reference: bool,
 }
 
 impl Element {
@@ -54,6 +56,7 @@ impl Element {
             text_span: None,
             text_is_plain: true,
             first_text: None,
+            bad_reference: false,
         }
     }
 
@@ -86,6 +89,7 @@ pub fn parse(text: &str, diags: &mut Diagnostics) -> Option<Element> {
     reader.config_mut().check_comments = true;
     let mut stack: Vec<Element> = Vec::new();
     let mut root: Option<Element> = None;
+    let mut outside_text: Option<usize> = None;
     loop {
         let before = reader.buffer_position() as usize;
         let event = match reader.read_event() {
@@ -132,7 +136,13 @@ pub fn parse(text: &str, diags: &mut Diagnostics) -> Option<Element> {
             }
             Event::Text(t) => {
                 let at = offset_in(text, &t).unwrap_or(before);
-                add_text(&mut stack, &t, at, diags, true);
+                if stack.is_empty() {
+                    if !t.trim().is_empty() && outside_text.is_none() {
+                        outside_text = Some(at + (t.len() - t.trim_start().len()));
+                    }
+                } else {
+                    add_text(&mut stack, &t, at, diags, true);
+                }
             }
             Event::CData(c) => {
                 let raw: &str = &c;
@@ -165,8 +175,13 @@ pub fn parse(text: &str, diags: &mut Diagnostics) -> Option<Element> {
                         }
                     }
                 };
-                if let Some(s) = resolved {
-                    add_text(&mut stack, &s, before, diags, false);
+                match resolved {
+                    Some(s) => add_text(&mut stack, &s, before, diags, false),
+                    None => {
+                        if let Some(top) = stack.last_mut() {
+                            top.bad_reference = true;
+                        }
+                    }
                 }
             }
             Event::DocType(_) => diags.error(
@@ -179,11 +194,16 @@ pub fn parse(text: &str, diags: &mut Diagnostics) -> Option<Element> {
             Event::Eof => break,
         }
     }
-    if root.is_none() {
-        diags.error(
-            Span::at(0),
+    match (&root, outside_text) {
+        (None, at) => diags.error(
+            Span::at(at.unwrap_or(0)),
             "not an XML model file: no root element found (expected <Model>)",
-        );
+        ),
+        (Some(_), Some(at)) => diags.error(
+            Span::at(at),
+            "text outside the root element; a file holds only the <Model> element",
+        ),
+        (Some(_), None) => {}
     }
     root
 }
@@ -201,11 +221,9 @@ fn predefined_entity(name: &str) -> Option<&'static str> {
 
 fn add_text(stack: &mut [Element], raw: &str, at: usize, diags: &mut Diagnostics, plain: bool) {
     let Some(top) = stack.last_mut() else {
+        // A reference outside any element: quick-xml has already failed on the root by then.
         if !raw.trim().is_empty() {
-            diags.error(
-                Span::at(at),
-                "text outside the root element; expected only the <Model> element",
-            );
+            diags.error(Span::at(at), "text outside the root element");
         }
         return;
     };
@@ -244,8 +262,7 @@ fn start_element(
         match attr {
             Ok(a) => {
                 let key = a.key.as_ref().to_string();
-                let key_at = offset_in(text, a.key.as_ref())
-                    .unwrap_or(start);
+                let key_at = offset_in(text, a.key.as_ref()).unwrap_or(start);
                 let raw_at = offset_in(text, &a.value).unwrap_or(key_at);
                 let value_span = Span::new(raw_at, raw_at + a.value.len());
                 let value = match a.normalized_value(quick_xml::XmlVersion::Implicit1_0) {

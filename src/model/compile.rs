@@ -4,14 +4,17 @@
 
 use super::inertia::{check_inertia, inertia_matrix};
 use super::*;
-use crate::diagnostic::{Diagnostics, Span, expected_one_of};
+use crate::diagnostic::{Diagnostics, expected_one_of};
 use crate::format::document as doc;
 use crate::format::spanned::Spanned;
 use std::collections::HashMap;
 
 /// Compiles a document; `None` when any error was reported (warnings alone still compile).
 pub fn compile(d: &doc::Document, diags: &mut Diagnostics) -> Option<Model> {
-    let mut c = Compiler { d: Diagnostics::default(), names: Names::default() };
+    let mut c = Compiler {
+        d: Diagnostics::default(),
+        names: Names::default(),
+    };
     let model = c.run(d);
     let failed = c.d.has_errors();
     diags.extend(c.d);
@@ -37,7 +40,8 @@ fn vec3(v: &[f64; 3]) -> Vector3<f64> {
 }
 
 fn orientation(o: &Option<Spanned<[f64; 3]>>) -> Rotation3<f64> {
-    o.as_ref().map_or_else(Rotation3::identity, |o| body_fixed_xyz(o.value))
+    o.as_ref()
+        .map_or_else(Rotation3::identity, |o| body_fixed_xyz(o.value))
 }
 
 /// Relative size below which a direction counts as zero.
@@ -51,13 +55,16 @@ impl Compiler {
         names: impl Iterator<Item = &'a Spanned<String>>,
     ) -> HashMap<String, usize> {
         let mut map: HashMap<String, usize> = HashMap::new();
-        let mut first: HashMap<String, Span> = HashMap::new();
         for (i, n) in names.enumerate() {
-            if let Some(prev) = first.get(&n.value) {
-                let _ = prev;
-                self.d.error(n.span, format!("duplicate {kind} name '{}'; {kind} names must be unique", n.value));
+            if map.contains_key(&n.value) {
+                self.d.error(
+                    n.span,
+                    format!(
+                        "duplicate {kind} name '{}'; {kind} names must be unique",
+                        n.value
+                    ),
+                );
             } else {
-                first.insert(n.value.clone(), n.span);
                 map.insert(n.value.clone(), i);
             }
         }
@@ -65,7 +72,13 @@ impl Compiler {
     }
 
     /// Resolves a reference, reporting a dangling one with the closest existing name.
-    fn resolve(&mut self, kind: &str, table: Table, name: &Spanned<String>, context: &str) -> Option<usize> {
+    fn resolve(
+        &mut self,
+        kind: &str,
+        table: Table,
+        name: &Spanned<String>,
+        context: &str,
+    ) -> Option<usize> {
         let map = match table {
             Table::Bodies => &self.names.bodies,
             Table::Joints => &self.names.joints,
@@ -82,7 +95,10 @@ impl Compiler {
         } else {
             expected_one_of(&name.value, &known)
         };
-        self.d.error(name.span, format!("{context}: no {kind} named '{}'; {hint}", name.value));
+        self.d.error(
+            name.span,
+            format!("{context}: no {kind} named '{}'; {hint}", name.value),
+        );
         None
     }
 
@@ -90,14 +106,23 @@ impl Compiler {
         if v.value > 0.0 {
             return true;
         }
-        self.d.error(v.span, format!("{what} must be > 0 {unit}, found {}", v.value));
+        self.d.error(
+            v.span,
+            format!("{what} must be > 0 {unit}, found {}", v.value),
+        );
         false
     }
 
     fn positive3(&mut self, v: &Spanned<[f64; 3]>, what: &str) {
         if v.value.iter().any(|&x| x <= 0.0) {
-            let found = v.value.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" ");
-            self.d.error(v.span, format!("{what} must all be > 0 m, found {found}"));
+            let found = v
+                .value
+                .iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join(" ");
+            self.d
+                .error(v.span, format!("{what} must all be > 0 m, found {found}"));
         }
     }
 
@@ -105,7 +130,10 @@ impl Compiler {
         let x = vec3(&v.value);
         let scale = v.value.iter().map(|a| a.abs()).fold(0.0, f64::max);
         if scale == 0.0 || x.norm() <= ZERO_DIRECTION * scale.max(1.0) {
-            self.d.error(v.span, format!("{what} must be a non-zero direction, found 0 0 0"));
+            self.d.error(
+                v.span,
+                format!("{what} must be a non-zero direction, found 0 0 0"),
+            );
             return None;
         }
         Some(Unit::new_normalize(x))
@@ -116,7 +144,12 @@ impl Compiler {
         self.names.bodies = self.index("body", d.bodies.iter().map(|b| &b.name));
         self.names.joints = self.index("joint", d.joints.iter().map(|j| &j.name));
         self.names.coordinates = self.index("coordinate", d.coordinates.iter().map(|c| &c.name));
-        self.names.markers = self.index("marker", d.bodies.iter().flat_map(|b| b.markers.iter().map(|m| &m.name)));
+        self.names.markers = self.index(
+            "marker",
+            d.bodies
+                .iter()
+                .flat_map(|b| b.markers.iter().map(|m| &m.name)),
+        );
         let constraint_names: Vec<&Spanned<String>> = d
             .constraints
             .iter()
@@ -139,7 +172,7 @@ impl Compiler {
         let order = self.tree(d, ground, &joints);
 
         // Phase 4: coordinates, each driven by exactly one rotation.
-        let coordinates = self.coordinates(d, &joints);
+        let coordinates = self.coordinates(d);
 
         // Phase 5: markers.
         let markers = self.markers(d);
@@ -151,42 +184,50 @@ impl Compiler {
         let muscles = self.muscles(d);
 
         // Phase 8: protocols.
-        let protocols = self.protocols(d, &joints, &coordinates, &constraints);
+        let protocols = self.protocols(d, &joints, &constraints);
 
         if self.d.has_errors() {
             return None;
         }
         let ground = ground?;
         let order = order?;
+        // Every part compiled (a part that failed to read was reported by the reader).
+        let joints: Vec<Joint> = joints.into_iter().collect::<Option<_>>()?;
+        let mut bodies: Vec<Body> = bodies.into_iter().collect::<Option<_>>()?;
+        let mut coordinates: Vec<Coordinate> = coordinates.into_iter().collect::<Option<_>>()?;
+        let markers: Vec<Marker> = markers.into_iter().collect::<Option<_>>()?;
+        let constraints: Vec<EllipsoidContact> = constraints.into_iter().collect::<Option<_>>()?;
+        let muscles: Vec<Muscle> = muscles.into_iter().collect::<Option<_>>()?;
+        let mut protocols: Vec<Protocol> = protocols.into_iter().collect::<Option<_>>()?;
         // Reorder joints parents-first and renumber the references to them.
-        let renumber: HashMap<usize, usize> = order.iter().enumerate().map(|(new, &old)| (old, new)).collect();
-        let mut joints: Vec<Joint> = order.iter().map(|&i| joints[i].clone().expect("no errors")).collect();
-        let mut bodies: Vec<Body> = bodies.into_iter().map(|b| b.expect("no errors")).collect();
-        for (ji, j) in joints.iter_mut().enumerate() {
+        let renumber: HashMap<usize, usize> = order
+            .iter()
+            .enumerate()
+            .map(|(new, &old)| (old, new))
+            .collect();
+        let joints: Vec<Joint> = order.iter().map(|&i| joints[i].clone()).collect();
+        for (ji, j) in joints.iter().enumerate() {
             bodies[j.child].joint = Some(ji);
         }
-        let mut coordinates: Vec<Coordinate> = coordinates.into_iter().map(|c| c.expect("no errors")).collect();
         for c in &mut coordinates {
             c.joint = renumber[&c.joint];
         }
-        let protocols = protocols
-            .into_iter()
-            .map(|p| {
-                let mut p = p.expect("no errors");
-                p.humeral_joint = renumber[&p.humeral_joint];
-                p
-            })
-            .collect();
+        for p in &mut protocols {
+            p.humeral_joint = renumber[&p.humeral_joint];
+        }
         Some(Model {
             name: d.name.value.clone(),
-            gravity: d.gravity.as_ref().map_or(vec3(&DEFAULT_GRAVITY), |g| vec3(&g.value)),
+            gravity: d
+                .gravity
+                .as_ref()
+                .map_or(vec3(&DEFAULT_GRAVITY), |g| vec3(&g.value)),
             bodies,
             ground,
             joints,
             coordinates,
-            markers: markers.into_iter().map(|m| m.expect("no errors")).collect(),
-            constraints: constraints.into_iter().map(|c| c.expect("no errors")).collect(),
-            muscles: muscles.into_iter().map(|m| m.expect("no errors")).collect(),
+            markers,
+            constraints,
+            muscles,
             protocols,
         })
     }
@@ -196,28 +237,31 @@ impl Compiler {
             .iter()
             .map(|b| {
                 let what = format!("body '{}'", b.name.value);
+                if b.ground.as_ref().is_some_and(|g| g.is_poisoned()) {
+                    return None;
+                }
                 let mut point_names: HashMap<&str, ()> = HashMap::new();
                 let mut point_masses = Vec::new();
                 for p in &b.point_masses {
                     if point_names.insert(&p.name.value, ()).is_some() {
-                        self.d.error(p.name.span, format!("{what}: duplicate point mass name '{}'", p.name.value));
+                        self.d.error(
+                            p.name.span,
+                            format!("{what}: duplicate point mass name '{}'", p.name.value),
+                        );
                     }
-                    self.positive(&p.mass, &format!("{what}: point mass '{}': mass", p.name.value), "kg");
-                    point_masses.push(PointMass { name: p.name.value.clone(), location: vec3(&p.location), mass: p.mass.value });
+                    self.positive(
+                        &p.mass,
+                        &format!("{what}: point mass '{}': mass", p.name.value),
+                        "kg",
+                    );
+                    point_masses.push(PointMass {
+                        name: p.name.value.clone(),
+                        location: vec3(&p.location),
+                        mass: p.mass.value,
+                    });
                 }
                 if b.ground.as_ref().is_some_and(|g| g.value) {
-                    for (present, span, name) in [
-                        (b.mass.is_some(), b.mass.as_ref().map(|m| m.span), "mass"),
-                        (b.mass_center.is_some(), b.mass_center.as_ref().map(|m| m.span), "mass_center"),
-                        (b.inertia.is_some(), b.inertia.as_ref().map(|m| m.span), "inertia"),
-                    ] {
-                        if present {
-                            self.d.error(span.unwrap_or(b.at.0), format!("{what}: the ground body is fixed and takes no <{name}>"));
-                        }
-                    }
-                    if !b.point_masses.is_empty() {
-                        self.d.error(b.at.0, format!("{what}: the ground body is fixed and takes no <PointMass>"));
-                    }
+                    // Inertial properties on the ground were reported by the reader.
                     return Some(Body {
                         name: b.name.value.clone(),
                         mass: 0.0,
@@ -227,17 +271,8 @@ impl Compiler {
                         joint: None,
                     });
                 }
-                let mut ok = true;
-                for (present, name, unit) in [
-                    (b.mass.is_some(), "mass", "kg"),
-                    (b.mass_center.is_some(), "mass_center", "x y z in m"),
-                    (b.inertia.is_some(), "inertia", "xx yy zz xy xz yz in kg·m²"),
-                ] {
-                    if !present {
-                        self.d.error(b.at.0, format!("{what}: missing <{name}> ({unit}); every body but the ground needs it"));
-                        ok = false;
-                    }
-                }
+                // Missing inertial properties were reported by the reader.
+                let mut ok = b.mass.is_some() && b.mass_center.is_some() && b.inertia.is_some();
                 if let Some(m) = &b.mass {
                     ok &= self.positive(m, &format!("{what}: mass"), "kg");
                 }
@@ -250,8 +285,14 @@ impl Compiler {
                 ok.then(|| Body {
                     name: b.name.value.clone(),
                     mass: b.mass.as_ref().map_or(0.0, |m| m.value),
-                    mass_center: b.mass_center.as_ref().map_or_else(Vector3::zeros, |c| vec3(&c.value)),
-                    inertia: b.inertia.as_ref().map_or_else(Matrix3::zeros, |i| inertia_matrix(i.value)),
+                    mass_center: b
+                        .mass_center
+                        .as_ref()
+                        .map_or_else(Vector3::zeros, |c| vec3(&c.value)),
+                    inertia: b
+                        .inertia
+                        .as_ref()
+                        .map_or_else(Matrix3::zeros, |i| inertia_matrix(i.value)),
                     point_masses,
                     joint: None,
                 })
@@ -260,6 +301,12 @@ impl Compiler {
     }
 
     fn ground(&mut self, d: &doc::Document) -> Option<BodyIndex> {
+        if d.bodies
+            .iter()
+            .any(|b| b.ground.as_ref().is_some_and(|g| g.is_poisoned()))
+        {
+            return None; // which body is the ground could not be read
+        }
         let grounds: Vec<usize> = (0..d.bodies.len())
             .filter(|&i| d.bodies[i].ground.as_ref().is_some_and(|g| g.value))
             .collect();
@@ -292,20 +339,35 @@ impl Compiler {
             .iter()
             .map(|j| {
                 let what = format!("joint '{}'", j.name.value);
-                let parent = self.resolve("body", Table::Bodies, &j.parent, &format!("{what}: parent"));
-                let child = self.resolve("body", Table::Bodies, &j.child, &format!("{what}: child"));
+                let parent =
+                    self.resolve("body", Table::Bodies, &j.parent, &format!("{what}: parent"));
+                let child =
+                    self.resolve("body", Table::Bodies, &j.child, &format!("{what}: child"));
                 if let (Some(p), Some(c)) = (parent, child)
                     && p == c
                 {
-                    self.d.error(j.child.span, format!("{what}: parent and child are the same body '{}'", j.child.value));
+                    self.d.error(
+                        j.child.span,
+                        format!(
+                            "{what}: parent and child are the same body '{}'",
+                            j.child.value
+                        ),
+                    );
                 }
                 let mut rotations = Vec::new();
                 let mut ok = true;
                 for r in &j.rotations {
-                    let coordinate = self.resolve("coordinate", Table::Coordinates, &r.coordinate, &format!("{what}: rotation"));
+                    let coordinate = self.resolve(
+                        "coordinate",
+                        Table::Coordinates,
+                        &r.coordinate,
+                        &format!("{what}: rotation"),
+                    );
                     let axis = self.direction(&r.axis, &format!("{what}: rotation axis"));
                     match (coordinate, axis) {
-                        (Some(coordinate), Some(axis)) => rotations.push(JointRotation { coordinate, axis }),
+                        (Some(coordinate), Some(axis)) => {
+                            rotations.push(JointRotation { coordinate, axis })
+                        }
                         _ => ok = false,
                     }
                 }
@@ -323,7 +385,12 @@ impl Compiler {
     }
 
     /// Checks that the joints form a tree rooted at the ground and returns them parents-first.
-    fn tree(&mut self, d: &doc::Document, ground: Option<BodyIndex>, joints: &[Option<Joint>]) -> Option<Vec<JointIndex>> {
+    fn tree(
+        &mut self,
+        d: &doc::Document,
+        ground: Option<BodyIndex>,
+        joints: &[Option<Joint>],
+    ) -> Option<Vec<JointIndex>> {
         let ground = ground?;
         let mut joint_of_child: Vec<Option<JointIndex>> = vec![None; d.bodies.len()];
         let mut ok = true;
@@ -335,7 +402,10 @@ impl Compiler {
             if j.child == ground {
                 self.d.error(
                     d.joints[ji].child.span,
-                    format!("joint '{}': the ground body '{}' cannot be a joint's child", j.name, d.bodies[ground].name.value),
+                    format!(
+                        "joint '{}': the ground body '{}' cannot be a joint's child",
+                        j.name, d.bodies[ground].name.value
+                    ),
                 );
                 ok = false;
             } else if let Some(prev) = joint_of_child[j.child] {
@@ -383,7 +453,8 @@ impl Compiler {
         };
         order.sort_by_key(|&ji| (depth(joints[ji].as_ref().expect("checked").child), ji));
         for (bi, b) in d.bodies.iter().enumerate() {
-            if reached[bi] {
+            // A body with a duplicate name was reported already and cannot be referred to.
+            if reached[bi] || self.names.bodies.get(&b.name.value) != Some(&bi) {
                 continue;
             }
             match joint_of_child[bi] {
@@ -403,11 +474,20 @@ impl Compiler {
         (!self.d.has_errors()).then_some(order)
     }
 
-    fn coordinates(&mut self, d: &doc::Document, joints: &[Option<Joint>]) -> Vec<Option<Coordinate>> {
+    fn coordinates(&mut self, d: &doc::Document) -> Vec<Option<Coordinate>> {
         let mut driver: Vec<Option<usize>> = vec![None; d.coordinates.len()];
+        // A misspelt coordinate in a rotation makes the intended one look unused: warn only
+        // when every rotation resolved.
+        let dangling_rotation = d
+            .joints
+            .iter()
+            .flat_map(|j| &j.rotations)
+            .any(|r| !self.names.coordinates.contains_key(&r.coordinate.value));
         for (ji, j) in d.joints.iter().enumerate() {
             for r in &j.rotations {
-                let Some(&ci) = self.names.coordinates.get(&r.coordinate.value) else { continue };
+                let Some(&ci) = self.names.coordinates.get(&r.coordinate.value) else {
+                    continue;
+                };
                 if let Some(prev) = driver[ci] {
                     self.d.error(
                         r.coordinate.span,
@@ -427,7 +507,10 @@ impl Compiler {
             .map(|(ci, c)| {
                 let what = format!("coordinate '{}'", c.name.value);
                 let mut ok = true;
-                if c.min.value > c.max.value {
+                let readable = !(c.min.is_poisoned() || c.max.is_poisoned() || c.default.is_poisoned());
+                if !readable {
+                    ok = false;
+                } else if c.min.value > c.max.value {
                     self.d.error(c.max.span, format!("{what}: max {} is below min {}", c.max.value, c.min.value));
                     ok = false;
                 } else if c.default.value < c.min.value || c.default.value > c.max.value {
@@ -439,12 +522,12 @@ impl Compiler {
                 }
                 let joint = match driver[ci] {
                     Some(j) => Some(j),
+                    None if dangling_rotation => None,
                     None => {
                         self.d.warning(c.name.span, format!("{what} drives no joint rotation; it has no effect"));
                         None
                     }
                 };
-                let _ = joints;
                 ok.then(|| Coordinate {
                     name: c.name.value.clone(),
                     default: c.default.value,
@@ -461,7 +544,15 @@ impl Compiler {
         d.bodies
             .iter()
             .enumerate()
-            .flat_map(|(bi, b)| b.markers.iter().map(move |m| Some(Marker { name: m.name.value.clone(), body: bi, location: vec3(&m.location) })))
+            .flat_map(|(bi, b)| {
+                b.markers.iter().map(move |m| {
+                    Some(Marker {
+                        name: m.name.value.clone(),
+                        body: bi,
+                        location: vec3(&m.location),
+                    })
+                })
+            })
             .collect()
     }
 
@@ -478,7 +569,12 @@ impl Compiler {
         out
     }
 
-    fn constraints(&mut self, d: &doc::Document, joints: &[Option<Joint>], coordinates: &[Option<Coordinate>]) -> Vec<Option<EllipsoidContact>> {
+    fn constraints(
+        &mut self,
+        d: &doc::Document,
+        joints: &[Option<Joint>],
+        coordinates: &[Option<Coordinate>],
+    ) -> Vec<Option<EllipsoidContact>> {
         let mut dependent_of: HashMap<usize, String> = HashMap::new();
         d.constraints
             .iter()
@@ -566,9 +662,19 @@ impl Compiler {
             .collect()
     }
 
-    fn frame(&mut self, body: &Spanned<String>, location: &[f64; 3], o: &Option<Spanned<[f64; 3]>>, what: &str) -> Option<ObstacleFrame> {
+    fn frame(
+        &mut self,
+        body: &Spanned<String>,
+        location: &[f64; 3],
+        o: &Option<Spanned<[f64; 3]>>,
+        what: &str,
+    ) -> Option<ObstacleFrame> {
         let body = self.resolve("body", Table::Bodies, body, what)?;
-        Some(ObstacleFrame { body, location: vec3(location), orientation: orientation(o) })
+        Some(ObstacleFrame {
+            body,
+            location: vec3(location),
+            orientation: orientation(o),
+        })
     }
 
     fn sense(w: doc::WrapSense) -> Sense {
@@ -585,10 +691,23 @@ impl Compiler {
             self.positive(l, &format!("{what}: length"), "m");
         }
         r.then_some(())?;
-        Some(CylinderObstacle { frame: frame?, radius: c.radius.value, length: c.length.as_ref().map(|l| l.value), sense: Self::sense(c.wrap.value) })
+        Some(CylinderObstacle {
+            frame: frame?,
+            radius: c.radius.value,
+            length: c.length.as_ref().map(|l| l.value),
+            sense: Self::sense(c.wrap.value),
+        })
     }
 
     fn parameter(&mut self, p: &doc::Parameter, what: &str) -> Option<Parameter> {
+        if p.value.is_poisoned()
+            || [&p.min, &p.max]
+                .into_iter()
+                .flatten()
+                .any(|b| b.is_poisoned())
+        {
+            return None;
+        }
         let mut ok = self.positive(&p.value, what, "m");
         for b in [&p.min, &p.max].into_iter().flatten() {
             ok &= self.positive(b, &format!("{what}: bound"), "m");
@@ -596,26 +715,47 @@ impl Compiler {
         if let (Some(lo), Some(hi)) = (&p.min, &p.max)
             && lo.value >= hi.value
         {
-            self.d.error(hi.span, format!("{what}: max {} must be above min {}", hi.value, lo.value));
+            self.d.error(
+                hi.span,
+                format!("{what}: max {} must be above min {}", hi.value, lo.value),
+            );
             ok = false;
         }
         if let Some(lo) = &p.min
             && p.value.value < lo.value
         {
-            self.d.error(p.value.span, format!("{what}: value {} is below its min {}", p.value.value, lo.value));
+            self.d.error(
+                p.value.span,
+                format!(
+                    "{what}: value {} is below its min {}",
+                    p.value.value, lo.value
+                ),
+            );
             ok = false;
         }
         if let Some(hi) = &p.max
             && p.value.value > hi.value
         {
-            self.d.error(p.value.span, format!("{what}: value {} is above its max {}", p.value.value, hi.value));
+            self.d.error(
+                p.value.span,
+                format!(
+                    "{what}: value {} is above its max {}",
+                    p.value.value, hi.value
+                ),
+            );
             ok = false;
         }
-        ok.then(|| Parameter { value: p.value.value, min: p.min.as_ref().map(|m| m.value), max: p.max.as_ref().map(|m| m.value) })
+        ok.then(|| Parameter {
+            value: p.value.value,
+            min: p.min.as_ref().map(|m| m.value),
+            max: p.max.as_ref().map(|m| m.value),
+        })
     }
 
     fn muscles(&mut self, d: &doc::Document) -> Vec<Option<Muscle>> {
-        let Some(set) = &d.muscles else { return Vec::new() };
+        let Some(set) = &d.muscles else {
+            return Vec::new();
+        };
         let max_stress = set.max_stress.as_ref();
         if let Some(s) = max_stress {
             self.positive(s, "<Muscles>: max_stress", "Pa");
@@ -640,24 +780,34 @@ impl Compiler {
                 for e in &m.path {
                     let w = format!("{what}: <{}>", e.element_name());
                     match e {
-                        doc::PathElement::Origin(p) | doc::PathElement::ViaPoint(p) | doc::PathElement::Insertion(p) => {
+                        doc::PathElement::Origin(p)
+                        | doc::PathElement::ViaPoint(p)
+                        | doc::PathElement::Insertion(p) => {
                             match self.resolve("body", Table::Bodies, &p.body, &w) {
                                 Some(body) => {
                                     bodies.push(body);
-                                    points.push(Attachment { body, location: vec3(&p.location) });
+                                    points.push(Attachment {
+                                        body,
+                                        location: vec3(&p.location),
+                                    });
                                 }
                                 None => ok = false,
                             }
                         }
                         doc::PathElement::Cylinder(c) => {
-                            obstacle = self.cylinder(c, &w).map(|c| (points.len().saturating_sub(1), Obstacle::Cylinder(c)));
+                            obstacle = self
+                                .cylinder(c, &w)
+                                .map(|c| (points.len().saturating_sub(1), Obstacle::Cylinder(c)));
                             ok &= obstacle.is_some();
                         }
                         doc::PathElement::DoubleCylinder(dc) => {
                             let u = self.cylinder(&dc.u_cylinder, &format!("{w}: <UCylinder>"));
                             let v = self.cylinder(&dc.v_cylinder, &format!("{w}: <VCylinder>"));
                             obstacle = match (u, v) {
-                                (Some(u), Some(v)) => Some((points.len().saturating_sub(1), Obstacle::DoubleCylinder { u, v })),
+                                (Some(u), Some(v)) => Some((
+                                    points.len().saturating_sub(1),
+                                    Obstacle::DoubleCylinder { u, v },
+                                )),
                                 _ => None,
                             };
                             ok &= obstacle.is_some();
@@ -666,18 +816,33 @@ impl Compiler {
                             let frame = self.frame(&s.body, &s.location, &s.orientation, &w);
                             let r = self.positive(&s.radius, &format!("{w}: radius"), "m");
                             obstacle = frame.filter(|_| r).map(|frame| {
-                                (points.len().saturating_sub(1), Obstacle::Sphere { frame, radius: s.radius.value, sense: Self::sense(s.wrap.value) })
+                                (
+                                    points.len().saturating_sub(1),
+                                    Obstacle::Sphere {
+                                        frame,
+                                        radius: s.radius.value,
+                                        sense: Self::sense(s.wrap.value),
+                                    },
+                                )
                             });
                             ok &= obstacle.is_some();
                         }
                         doc::PathElement::Stub(s) => {
                             let frame = self.frame(&s.body, &s.location, &s.orientation, &w);
                             let r = self.positive(&s.radius, &format!("{w}: radius"), "m");
-                            let l = s.length.as_ref().is_none_or(|l| self.positive(l, &format!("{w}: length"), "m"));
+                            let l = s
+                                .length
+                                .as_ref()
+                                .is_none_or(|l| self.positive(l, &format!("{w}: length"), "m"));
                             obstacle = frame.filter(|_| r && l).map(|frame| {
                                 (
                                     points.len().saturating_sub(1),
-                                    Obstacle::Stub { frame, radius: s.radius.value, length: s.length.as_ref().map(|l| l.value), sense: Self::sense(s.wrap.value) },
+                                    Obstacle::Stub {
+                                        frame,
+                                        radius: s.radius.value,
+                                        length: s.length.as_ref().map(|l| l.value),
+                                        sense: Self::sense(s.wrap.value),
+                                    },
                                 )
                             });
                             ok &= obstacle.is_some();
@@ -685,31 +850,65 @@ impl Compiler {
                     }
                 }
                 if ok && bodies.windows(2).all(|w| w[0] == w[1]) && !bodies.is_empty() {
-                    self.d.warning(m.name.span, format!("{what}: the whole path is on body '{}', so its length never changes", d.bodies[bodies[0]].name.value));
+                    self.d.warning(
+                        m.name.span,
+                        format!(
+                            "{what}: the whole path is on body '{}', so its length never changes",
+                            d.bodies[bodies[0]].name.value
+                        ),
+                    );
                 }
-                let lom = self.parameter(&m.optimal_fiber_length, &format!("{what}: optimal_fiber_length"));
-                let lst = self.parameter(&m.tendon_slack_length, &format!("{what}: tendon_slack_length"));
+                let lom = self.parameter(
+                    &m.optimal_fiber_length,
+                    &format!("{what}: optimal_fiber_length"),
+                );
+                let lst = self.parameter(
+                    &m.tendon_slack_length,
+                    &format!("{what}: tendon_slack_length"),
+                );
                 let strength = match (&m.volume, &m.max_isometric_force) {
-                    (Some(v), None) => self.positive(v, &format!("{what}: volume"), "m³").then_some(Strength::Volume(v.value)),
-                    (None, Some(f)) => self.positive(f, &format!("{what}: max_isometric_force"), "N").then_some(Strength::MaxIsometricForce(f.value)),
+                    (Some(v), None) => self
+                        .positive(v, &format!("{what}: volume"), "m³")
+                        .then_some(Strength::Volume(v.value)),
+                    (None, Some(f)) => self
+                        .positive(f, &format!("{what}: max_isometric_force"), "N")
+                        .then_some(Strength::MaxIsometricForce(f.value)),
                     _ => None, // reported by the reader
                 };
                 let pennation = m.pennation_angle.as_ref().map_or(0.0, |p| p.value);
                 if let Some(p) = &m.pennation_angle
                     && !(0.0..std::f64::consts::FRAC_PI_2).contains(&p.value)
                 {
-                    self.d.error(p.span, format!("{what}: pennation_angle must be in [0, π/2) rad, found {}", p.value));
+                    self.d.error(
+                        p.span,
+                        format!(
+                            "{what}: pennation_angle must be in [0, π/2) rad, found {}",
+                            p.value
+                        ),
+                    );
                     ok = false;
                 }
-                let curves = m.curves.as_ref().or(set.curves.as_ref()).map_or(doc::CurveSet::Thesis, |c| c.value);
-                let tendon = m.tendon.as_ref().or(set.tendon.as_ref()).map_or(doc::TendonModel::Compliant, |t| t.value);
+                let curves = m
+                    .curves
+                    .as_ref()
+                    .or(set.curves.as_ref())
+                    .map_or(doc::CurveSet::Thesis, |c| c.value);
+                let tendon = m
+                    .tendon
+                    .as_ref()
+                    .or(set.tendon.as_ref())
+                    .map_or(doc::TendonModel::Compliant, |t| t.value);
                 Some(Muscle {
                     name: m.name.value.clone(),
                     path: MusclePath { points, obstacle },
                     optimal_fiber_length: lom?,
                     tendon_slack_length: lst?,
                     strength: strength?,
-                    max_stress: m.max_stress.as_ref().or(max_stress).map_or(DEFAULT_MAX_STRESS, |s| s.value),
+                    max_stress: m
+                        .max_stress
+                        .as_ref()
+                        .or(max_stress)
+                        .map_or(DEFAULT_MAX_STRESS, |s| s.value),
                     curves,
                     tendon_strain_at_fom: m
                         .tendon_strain_at_fom
@@ -728,7 +927,13 @@ impl Compiler {
         if s.value > 0.0 && s.value < 1.0 {
             return true;
         }
-        self.d.error(s.span, format!("{what}: tendon_strain_at_fom must be in (0, 1), found {}", s.value));
+        self.d.error(
+            s.span,
+            format!(
+                "{what}: tendon_strain_at_fom must be in (0, 1), found {}",
+                s.value
+            ),
+        );
         false
     }
 
@@ -736,10 +941,13 @@ impl Compiler {
         &mut self,
         d: &doc::Document,
         joints: &[Option<Joint>],
-        coordinates: &[Option<Coordinate>],
         constraints: &[Option<EllipsoidContact>],
     ) -> Vec<Option<Protocol>> {
-        let dependent: Vec<usize> = constraints.iter().flatten().flat_map(|c| c.dependent.iter().copied()).collect();
+        let dependent: Vec<usize> = constraints
+            .iter()
+            .flatten()
+            .flat_map(|c| c.dependent.iter().copied())
+            .collect();
         d.protocols
             .iter()
             .map(|p| {
@@ -780,11 +988,12 @@ impl Compiler {
                     }
                     let value = f.value.as_ref().map_or(c.default.value, |v| v.value);
                     if let Some(v) = &f.value
+                        && !c.min.is_poisoned()
+                        && !c.max.is_poisoned()
                         && (v.value < c.min.value || v.value > c.max.value)
                     {
                         self.d.error(v.span, format!("{w}: value {} is outside coordinate '{}''s range [{}, {}]", v.value, c.name.value, c.min.value, c.max.value));
                     }
-                    let _ = coordinates;
                     fixed.push((ci, value));
                 }
                 let elevation = self.angle_measure(&p.elevation, &format!("{what}: <Elevation>"));
@@ -813,21 +1022,30 @@ impl Compiler {
         if let (Some(f), Some(t)) = (from, to)
             && f == t
         {
-            self.d.error(m.to.span, format!("{what}: from and to are the same marker '{}'", m.to.value));
+            self.d.error(
+                m.to.span,
+                format!("{what}: from and to are the same marker '{}'", m.to.value),
+            );
         }
         let zero = self.direction(&m.zero, &format!("{what}: zero"));
         let toward = self.direction(&m.toward, &format!("{what}: toward"));
         if let (Some(z), Some(t)) = (zero, toward)
             && z.cross(&t).norm() < 1e-6
         {
-            self.d.error(m.toward.span, format!("{what}: toward is parallel to zero; they must span a plane"));
+            self.d.error(
+                m.toward.span,
+                format!("{what}: toward is parallel to zero; they must span a plane"),
+            );
         }
         Some(AngleMeasure {
             from: from?,
             to: to?,
             zero: zero?,
             toward: toward?,
-            relative_to_default: m.reference.as_ref().is_none_or(|r| r.value == doc::AngleReference::Default),
+            relative_to_default: m
+                .reference
+                .as_ref()
+                .is_none_or(|r| r.value == doc::AngleReference::Default),
         })
     }
 }

@@ -11,12 +11,22 @@ pub fn inertia_matrix(i: [f64; 6]) -> Matrix3<f64> {
 /// inequality (each at most the sum of the other two, as for any real mass distribution);
 /// otherwise the reason, with the principal moments.
 pub fn check_inertia(i: [f64; 6]) -> Result<(), String> {
-    let mut moments: Vec<f64> = SymmetricEigen::new(inertia_matrix(i)).eigenvalues.iter().copied().collect();
+    let mut moments: Vec<f64> = SymmetricEigen::new(inertia_matrix(i))
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
     moments.sort_by(f64::total_cmp);
     let scale = moments.iter().map(|m| m.abs()).fold(0.0, f64::max);
-    let list = moments.iter().map(|m| format!("{m:.4e}")).collect::<Vec<_>>().join(", ");
+    let list = moments
+        .iter()
+        .map(|m| format!("{m:.4e}"))
+        .collect::<Vec<_>>()
+        .join(", ");
     if moments[0] <= 1e-12 * scale || scale == 0.0 {
-        return Err(format!("is not positive definite (principal moments {list} kg·m²)"));
+        return Err(format!(
+            "is not positive definite (principal moments {list} kg·m²)"
+        ));
     }
     // Relative slack for rounding in the file's numbers (a thin rod sits exactly on the bound).
     if moments[2] > (moments[0] + moments[1]) * (1.0 + 1e-9) {
@@ -35,11 +45,26 @@ mod tests {
     #[test]
     fn accepts_real_bodies_and_rejects_impossible_ones() {
         assert!(check_inertia([1.0, 1.0, 1.0, 0.0, 0.0, 0.0]).is_ok());
-        // DAS3 clavicle (design §3 sketch).
-        assert!(check_inertia([6.4e-6, 2.63e-5, 2.43e-5, -6.7e-6, -9.5e-6, 2.9e-6]).is_ok());
-        assert!(check_inertia([1.0, 1.0, 0.0, 0.0, 0.0, 0.0]).unwrap_err().contains("positive definite"));
+        // DAS3's clavicle (das4_v4.osim) read as SimTK matrix elements has principal moments
+        // 1.26e-6, 2.26e-5, 3.31e-5 kg·m²: impossible (3.31 > 1.26 + 2.26). With the products'
+        // signs flipped (the other convention) it is a valid slender body.
+        assert!(
+            check_inertia([6.4e-6, 2.63e-5, 2.43e-5, -6.7e-6, -9.5e-6, 2.9e-6])
+                .unwrap_err()
+                .contains("triangle")
+        );
+        assert!(check_inertia([6.4e-6, 2.63e-5, 2.43e-5, 6.7e-6, 9.5e-6, -2.9e-6]).is_ok());
+        assert!(
+            check_inertia([1.0, 1.0, 0.0, 0.0, 0.0, 0.0])
+                .unwrap_err()
+                .contains("positive definite")
+        );
         assert!(check_inertia([1.0, -1.0, 1.0, 0.0, 0.0, 0.0]).is_err());
-        assert!(check_inertia([1.0, 1.0, 3.0, 0.0, 0.0, 0.0]).unwrap_err().contains("triangle"));
+        assert!(
+            check_inertia([1.0, 1.0, 3.0, 0.0, 0.0, 0.0])
+                .unwrap_err()
+                .contains("triangle")
+        );
         // A thin rod: Izz = 0 is not allowed, Ixx = Iyy = Izz·… boundary case is fine.
         assert!(check_inertia([1.0, 1.0, 2.0, 0.0, 0.0, 0.0]).is_ok());
         // Off-diagonal terms that make it indefinite.

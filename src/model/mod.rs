@@ -158,9 +158,21 @@ pub struct CylinderObstacle {
 #[derive(Clone, Debug)]
 pub enum Obstacle {
     Cylinder(CylinderObstacle),
-    DoubleCylinder { u: CylinderObstacle, v: CylinderObstacle },
-    Sphere { frame: ObstacleFrame, radius: f64, sense: Sense },
-    Stub { frame: ObstacleFrame, radius: f64, length: Option<f64>, sense: Sense },
+    DoubleCylinder {
+        u: CylinderObstacle,
+        v: CylinderObstacle,
+    },
+    Sphere {
+        frame: ObstacleFrame,
+        radius: f64,
+        sense: Sense,
+    },
+    Stub {
+        frame: ObstacleFrame,
+        radius: f64,
+        length: Option<f64>,
+        sense: Sense,
+    },
 }
 
 /// Origin, via points, insertion; the obstacle (if any) wraps the segment that starts at

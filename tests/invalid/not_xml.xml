@@ -1,0 +1,1 @@
+This is not XML, just a note saying the model is elsewhere.
