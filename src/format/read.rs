@@ -1013,7 +1013,7 @@ impl Reader<'_> {
         let effort = self.req_attr::<Effort>(el, "effort", &what, "");
         let apparatus = self
             .req_single(el, "Apparatus", &what, "where the apparatus holds the arm")
-            .and_then(|c| {
+            .map(|c| {
                 let w = format!("{what}: <Apparatus>");
                 self.check_shape(
                     c,
@@ -1026,15 +1026,15 @@ impl Reader<'_> {
                 );
                 let body = self.req_attr::<String>(c, "body", &w, "");
                 let location = self.req_attr::<Vec3>(c, "location", &w, "m");
-                Some(Apparatus {
+                Apparatus {
                     body: body.or_poison(),
                     location: location.or_poison(),
                     at: At(c.span),
-                })
+                }
             });
         let humeral_axis = self
             .req_single(el, "HumeralAxis", &what, "the required humeral direction")
-            .and_then(|c| {
+            .map(|c| {
                 let w = format!("{what}: <HumeralAxis>");
                 self.check_shape(
                     c,
@@ -1047,11 +1047,11 @@ impl Reader<'_> {
                 );
                 let joint = self.req_attr::<String>(c, "joint", &w, "");
                 let direction = self.req_attr::<Vec3>(c, "direction", &w, "");
-                Some(HumeralAxis {
+                HumeralAxis {
                     joint: joint.or_poison(),
                     direction: direction.or_poison(),
                     at: At(c.span),
-                })
+                }
             });
         let axial_rotation = self
             .req_single(
@@ -1060,7 +1060,7 @@ impl Reader<'_> {
                 &what,
                 "the required humeral axial rotation",
             )
-            .and_then(|c| {
+            .map(|c| {
                 let w = format!("{what}: <AxialRotation>");
                 self.check_shape(
                     c,
@@ -1075,13 +1075,13 @@ impl Reader<'_> {
                 let lateral = self.req_attr::<String>(c, "lateral", &w, "");
                 let reference = self.req_attr::<Vec3>(c, "reference", &w, "");
                 let internal_rotation = self.attr::<f64>(c, "internal_rotation", &w, "rad");
-                Some(AxialRotation {
+                AxialRotation {
                     medial: medial.or_poison(),
                     lateral: lateral.or_poison(),
                     reference: reference.or_poison(),
                     internal_rotation,
                     at: At(c.span),
-                })
+                }
             });
         let fixed = el
             .children_named("Fixed")
