@@ -533,7 +533,7 @@ impl Reader<'_> {
             self.attr::<Orientation>(el, "orientation_in_parent", &what, "rad");
         let rotations = el
             .children_named("Rotation")
-            .filter_map(|c| {
+            .map(|c| {
                 let w = format!("{what}: <Rotation>");
                 self.check_shape(
                     c,
@@ -546,11 +546,11 @@ impl Reader<'_> {
                 );
                 let coordinate = self.req_attr::<String>(c, "coordinate", &w, "");
                 let axis = self.req_attr::<Vec3>(c, "axis", &w, "");
-                Some(Rotation {
+                Rotation {
                     coordinate: coordinate.or_poison(),
                     axis: axis.or_poison(),
                     at: At(c.span),
-                })
+                }
             })
             .collect();
         Some(Joint {
@@ -1085,7 +1085,7 @@ impl Reader<'_> {
             });
         let fixed = el
             .children_named("Fixed")
-            .filter_map(|c| {
+            .map(|c| {
                 let w = format!("{what}: <Fixed>");
                 self.check_shape(
                     c,
@@ -1098,11 +1098,11 @@ impl Reader<'_> {
                 );
                 let coordinate = self.req_attr::<String>(c, "coordinate", &w, "");
                 let value = self.attr::<f64>(c, "value", &w, "rad");
-                Some(Fixed {
+                Fixed {
                     coordinate: coordinate.or_poison(),
                     value,
                     at: At(c.span),
-                })
+                }
             })
             .collect();
         let elevation = self
