@@ -35,7 +35,9 @@ fn v3() -> impl Strategy<Value = [f64; 3]> {
     [finite(), finite(), finite()]
 }
 
-fn opt<T: std::fmt::Debug + Clone>(st: impl Strategy<Value = T>) -> impl Strategy<Value = Option<Spanned<T>>> {
+fn opt<T: std::fmt::Debug + Clone>(
+    st: impl Strategy<Value = T>,
+) -> impl Strategy<Value = Option<Spanned<T>>> {
     proptest::option::of(st.prop_map(s))
 }
 
@@ -44,12 +46,16 @@ fn wrap() -> impl Strategy<Value = WrapSense> {
 }
 
 fn marker() -> impl Strategy<Value = Marker> {
-    (name(), v3()).prop_map(|(n, l)| Marker { name: s(n), location: s(l), at: At::default() })
+    (name(), v3()).prop_map(|(n, l)| Marker {
+        name: s(n),
+        location: s(l),
+        at: At::default(),
+    })
 }
 
 fn body() -> impl Strategy<Value = Body> {
-    let ground = (name(), proptest::collection::vec(marker(), 0..3)).prop_map(
-        |(n, markers)| Body {
+    let ground =
+        (name(), proptest::collection::vec(marker(), 0..3)).prop_map(|(n, markers)| Body {
             name: s(n),
             ground: Some(s(true)),
             mass: None,
@@ -58,8 +64,7 @@ fn body() -> impl Strategy<Value = Body> {
             point_masses: vec![],
             markers,
             at: At::default(),
-        },
-    );
+        });
     let moving = (
         name(),
         proptest::option::of(Just(false)),
@@ -77,7 +82,12 @@ fn body() -> impl Strategy<Value = Body> {
             inertia: Some(s(i)),
             point_masses: pm
                 .into_iter()
-                .map(|(n, l, m)| PointMass { name: s(n), location: s(l), mass: s(m), at: At::default() })
+                .map(|(n, l, m)| PointMass {
+                    name: s(n),
+                    location: s(l),
+                    mass: s(m),
+                    at: At::default(),
+                })
                 .collect(),
             markers,
             at: At::default(),
@@ -86,8 +96,15 @@ fn body() -> impl Strategy<Value = Body> {
 }
 
 fn joint() -> impl Strategy<Value = Joint> {
-    (name(), name(), name(), v3(), opt(v3()), proptest::collection::vec((name(), v3()), 0..4)).prop_map(
-        |(n, p, c, l, o, rots)| Joint {
+    (
+        name(),
+        name(),
+        name(),
+        v3(),
+        opt(v3()),
+        proptest::collection::vec((name(), v3()), 0..4),
+    )
+        .prop_map(|(n, p, c, l, o, rots)| Joint {
             name: s(n),
             parent: s(p),
             child: s(c),
@@ -95,21 +112,26 @@ fn joint() -> impl Strategy<Value = Joint> {
             orientation_in_parent: o,
             rotations: rots
                 .into_iter()
-                .map(|(c, a)| Rotation { coordinate: s(c), axis: s(a), at: At::default() })
+                .map(|(c, a)| Rotation {
+                    coordinate: s(c),
+                    axis: s(a),
+                    at: At::default(),
+                })
                 .collect(),
             at: At::default(),
-        },
-    )
+        })
 }
 
 fn coordinate() -> impl Strategy<Value = Coordinate> {
-    (name(), finite(), finite(), finite(), opt(any::<bool>())).prop_map(|(n, d, lo, hi, locked)| Coordinate {
-        name: s(n),
-        default: s(d),
-        min: s(lo),
-        max: s(hi),
-        locked,
-        at: At::default(),
+    (name(), finite(), finite(), finite(), opt(any::<bool>())).prop_map(|(n, d, lo, hi, locked)| {
+        Coordinate {
+            name: s(n),
+            default: s(d),
+            min: s(lo),
+            max: s(hi),
+            locked,
+            at: At::default(),
+        }
     })
 }
 
@@ -133,7 +155,12 @@ fn constraint() -> impl Strategy<Value = Constraint> {
                 dependent: s(dep),
                 points: pts
                     .into_iter()
-                    .map(|(n, b, l)| ContactPoint { name: s(n), body: s(b), location: s(l), at: At::default() })
+                    .map(|(n, b, l)| ContactPoint {
+                        name: s(n),
+                        body: s(b),
+                        location: s(l),
+                        at: At::default(),
+                    })
                     .collect(),
                 at: At::default(),
             })
@@ -141,37 +168,47 @@ fn constraint() -> impl Strategy<Value = Constraint> {
 }
 
 fn point() -> impl Strategy<Value = PathPoint> {
-    (name(), v3()).prop_map(|(b, l)| PathPoint { body: s(b), location: s(l), at: At::default() })
+    (name(), v3()).prop_map(|(b, l)| PathPoint {
+        body: s(b),
+        location: s(l),
+        at: At::default(),
+    })
 }
 
 fn cylinder() -> impl Strategy<Value = Cylinder> {
-    (name(), v3(), opt(v3()), finite(), opt(finite()), wrap()).prop_map(|(b, l, o, r, len, w)| Cylinder {
-        body: s(b),
-        location: s(l),
-        orientation: o,
-        radius: s(r),
-        length: len,
-        wrap: s(w),
-        at: At::default(),
+    (name(), v3(), opt(v3()), finite(), opt(finite()), wrap()).prop_map(|(b, l, o, r, len, w)| {
+        Cylinder {
+            body: s(b),
+            location: s(l),
+            orientation: o,
+            radius: s(r),
+            length: len,
+            wrap: s(w),
+            at: At::default(),
+        }
     })
 }
 
 fn obstacle() -> impl Strategy<Value = PathElement> {
     prop_oneof![
         cylinder().prop_map(PathElement::Cylinder),
-        (cylinder(), cylinder()).prop_map(|(u, v)| PathElement::DoubleCylinder(Box::new(DoubleCylinder {
-            u_cylinder: u,
-            v_cylinder: v,
-            at: At::default()
-        }))),
-        (name(), v3(), opt(v3()), finite(), wrap()).prop_map(|(b, l, o, r, w)| PathElement::Sphere(Sphere {
-            body: s(b),
-            location: s(l),
-            orientation: o,
-            radius: s(r),
-            wrap: s(w),
-            at: At::default()
-        })),
+        (cylinder(), cylinder()).prop_map(|(u, v)| PathElement::DoubleCylinder(Box::new(
+            DoubleCylinder {
+                u_cylinder: u,
+                v_cylinder: v,
+                at: At::default()
+            }
+        ))),
+        (name(), v3(), opt(v3()), finite(), wrap()).prop_map(
+            |(b, l, o, r, w)| PathElement::Sphere(Sphere {
+                body: s(b),
+                location: s(l),
+                orientation: o,
+                radius: s(r),
+                wrap: s(w),
+                at: At::default()
+            })
+        ),
         cylinder().prop_map(|c| PathElement::Stub(Stub {
             body: c.body,
             location: c.location,
@@ -185,7 +222,12 @@ fn obstacle() -> impl Strategy<Value = PathElement> {
 }
 
 fn parameter() -> impl Strategy<Value = Parameter> {
-    (finite(), opt(finite()), opt(finite())).prop_map(|(v, lo, hi)| Parameter { value: s(v), min: lo, max: hi, at: At::default() })
+    (finite(), opt(finite()), opt(finite())).prop_map(|(v, lo, hi)| Parameter {
+        value: s(v),
+        min: lo,
+        max: hi,
+        at: At::default(),
+    })
 }
 
 fn curves() -> impl Strategy<Value = CurveSet> {
@@ -198,88 +240,183 @@ fn tendon() -> impl Strategy<Value = TendonModel> {
 
 fn muscle() -> impl Strategy<Value = Muscle> {
     (
-        (name(), opt(finite()), opt(curves()), opt(finite()), opt(tendon())),
-        (point(), proptest::collection::vec(point(), 0..2), proptest::option::of(obstacle()), proptest::collection::vec(point(), 0..2), point()),
-        (parameter(), parameter(), any::<bool>(), finite(), opt(finite())),
+        (
+            name(),
+            opt(finite()),
+            opt(curves()),
+            opt(finite()),
+            opt(tendon()),
+        ),
+        (
+            point(),
+            proptest::collection::vec(point(), 0..2),
+            proptest::option::of(obstacle()),
+            proptest::collection::vec(point(), 0..2),
+            point(),
+        ),
+        (
+            parameter(),
+            parameter(),
+            any::<bool>(),
+            finite(),
+            opt(finite()),
+        ),
     )
-        .prop_map(|((n, ms, c, ts, t), (o, via1, obs, via2, ins), (lom, lst, use_volume, strength, pen))| {
-            let mut path = vec![PathElement::Origin(o)];
-            path.extend(via1.into_iter().map(PathElement::ViaPoint));
-            path.extend(obs);
-            path.extend(via2.into_iter().map(PathElement::ViaPoint));
-            path.push(PathElement::Insertion(ins));
-            Muscle {
-                name: s(n),
-                max_stress: ms,
-                curves: c,
-                tendon_strain_at_fom: ts,
-                tendon: t,
-                path,
-                optimal_fiber_length: lom,
-                tendon_slack_length: lst,
-                volume: use_volume.then(|| s(strength)),
-                max_isometric_force: (!use_volume).then(|| s(strength)),
-                pennation_angle: pen,
-                at: At::default(),
-            }
-        })
+        .prop_map(
+            |(
+                (n, ms, c, ts, t),
+                (o, via1, obs, via2, ins),
+                (lom, lst, use_volume, strength, pen),
+            )| {
+                let mut path = vec![PathElement::Origin(o)];
+                path.extend(via1.into_iter().map(PathElement::ViaPoint));
+                path.extend(obs);
+                path.extend(via2.into_iter().map(PathElement::ViaPoint));
+                path.push(PathElement::Insertion(ins));
+                Muscle {
+                    name: s(n),
+                    max_stress: ms,
+                    curves: c,
+                    tendon_strain_at_fom: ts,
+                    tendon: t,
+                    path,
+                    optimal_fiber_length: lom,
+                    tendon_slack_length: lst,
+                    volume: use_volume.then(|| s(strength)),
+                    max_isometric_force: (!use_volume).then(|| s(strength)),
+                    pennation_angle: pen,
+                    at: At::default(),
+                }
+            },
+        )
 }
 
 fn measure() -> impl Strategy<Value = AngleMeasure> {
-    (name(), name(), v3(), v3(), opt(prop_oneof![Just(AngleReference::Default), Just(AngleReference::Absolute)])).prop_map(
-        |(f, t, z, tw, r)| AngleMeasure { from: s(f), to: s(t), zero: s(z), toward: s(tw), reference: r, at: At::default() },
+    (
+        name(),
+        name(),
+        v3(),
+        v3(),
+        opt(prop_oneof![
+            Just(AngleReference::Default),
+            Just(AngleReference::Absolute)
+        ]),
     )
+        .prop_map(|(f, t, z, tw, r)| AngleMeasure {
+            from: s(f),
+            to: s(t),
+            zero: s(z),
+            toward: s(tw),
+            reference: r,
+            at: At::default(),
+        })
 }
 
 fn protocol() -> impl Strategy<Value = Protocol> {
     (
-        (name(), prop_oneof![Just(Effort::Proximal), Just(Effort::Distal)], name(), v3(), name(), v3()),
-        (name(), name(), v3(), opt(finite()), proptest::collection::vec((name(), opt(finite())), 0..3)),
+        (
+            name(),
+            prop_oneof![Just(Effort::Proximal), Just(Effort::Distal)],
+            name(),
+            v3(),
+            name(),
+            v3(),
+        ),
+        (
+            name(),
+            name(),
+            v3(),
+            opt(finite()),
+            proptest::collection::vec((name(), opt(finite())), 0..3),
+        ),
         (measure(), measure()),
     )
-        .prop_map(|((n, e, ab, al, hj, hd), (med, lat, r, ir, fixed), (el, pr))| Protocol {
-            name: s(n),
-            effort: s(e),
-            apparatus: Apparatus { body: s(ab), location: s(al), at: At::default() },
-            humeral_axis: HumeralAxis { joint: s(hj), direction: s(hd), at: At::default() },
-            axial_rotation: AxialRotation { medial: s(med), lateral: s(lat), reference: s(r), internal_rotation: ir, at: At::default() },
-            fixed: fixed.into_iter().map(|(c, v)| Fixed { coordinate: s(c), value: v, at: At::default() }).collect(),
-            elevation: el,
-            protraction: pr,
-            at: At::default(),
-        })
+        .prop_map(
+            |((n, e, ab, al, hj, hd), (med, lat, r, ir, fixed), (el, pr))| Protocol {
+                name: s(n),
+                effort: s(e),
+                apparatus: Apparatus {
+                    body: s(ab),
+                    location: s(al),
+                    at: At::default(),
+                },
+                humeral_axis: HumeralAxis {
+                    joint: s(hj),
+                    direction: s(hd),
+                    at: At::default(),
+                },
+                axial_rotation: AxialRotation {
+                    medial: s(med),
+                    lateral: s(lat),
+                    reference: s(r),
+                    internal_rotation: ir,
+                    at: At::default(),
+                },
+                fixed: fixed
+                    .into_iter()
+                    .map(|(c, v)| Fixed {
+                        coordinate: s(c),
+                        value: v,
+                        at: At::default(),
+                    })
+                    .collect(),
+                elevation: el,
+                protraction: pr,
+                at: At::default(),
+            },
+        )
 }
 
 fn document() -> impl Strategy<Value = Document> {
     (
-        (name(), opt("[a-zA-Z<>&é][a-zA-Z0-9 ,.<>&é]{0,30}[a-z.]"), opt(v3())),
+        (
+            name(),
+            opt("[a-zA-Z<>&é][a-zA-Z0-9 ,.<>&é]{0,30}[a-z.]"),
+            opt(v3()),
+        ),
         proptest::collection::vec(body(), 0..4),
         proptest::collection::vec(joint(), 0..3),
         proptest::collection::vec(coordinate(), 0..4),
         proptest::collection::vec(constraint(), 0..2),
-        proptest::option::of((opt(finite()), opt(curves()), opt(finite()), opt(tendon()), proptest::collection::vec(muscle(), 0..3))),
+        proptest::option::of((
+            opt(finite()),
+            opt(curves()),
+            opt(finite()),
+            opt(tendon()),
+            proptest::collection::vec(muscle(), 0..3),
+        )),
         proptest::collection::vec(protocol(), 0..2),
     )
-        .prop_map(|((n, credits, gravity), bodies, joints, coordinates, constraints, muscles, protocols)| Document {
-            name: s(n),
-            format: s(1),
-            credits,
-            gravity,
-            bodies,
-            joints,
-            coordinates,
-            constraints,
-            muscles: muscles.map(|(ms, c, ts, t, muscles)| MuscleSet {
-                max_stress: ms,
-                curves: c,
-                tendon_strain_at_fom: ts,
-                tendon: t,
+        .prop_map(
+            |(
+                (n, credits, gravity),
+                bodies,
+                joints,
+                coordinates,
+                constraints,
                 muscles,
+                protocols,
+            )| Document {
+                name: s(n),
+                format: s(1),
+                credits,
+                gravity,
+                bodies,
+                joints,
+                coordinates,
+                constraints,
+                muscles: muscles.map(|(ms, c, ts, t, muscles)| MuscleSet {
+                    max_stress: ms,
+                    curves: c,
+                    tendon_strain_at_fom: ts,
+                    tendon: t,
+                    muscles,
+                    at: At::default(),
+                }),
+                protocols,
                 at: At::default(),
-            }),
-            protocols,
-            at: At::default(),
-        })
+            },
+        )
 }
 
 fn read_clean(text: &str) -> Document {
@@ -295,7 +432,10 @@ fn write_then_read_gives_the_same_document() {
     std::thread::Builder::new()
         .stack_size(256 * 1024 * 1024)
         .spawn(|| {
-            let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig { cases: 256, ..ProptestConfig::default() });
+            let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+                cases: 256,
+                ..ProptestConfig::default()
+            });
             runner
                 .run(&document(), |doc| {
                     let text = write_document(&doc);
@@ -313,8 +453,13 @@ fn write_then_read_gives_the_same_document() {
 
 #[test]
 fn the_fixtures_read_write_read_equal() {
-    for path in ["models/examples/arm_cylinder.xml", "tests/fixtures/girdle.xml"] {
-        let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap();
+    for path in [
+        "models/examples/arm_cylinder.xml",
+        "tests/fixtures/girdle.xml",
+    ] {
+        let text =
+            std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+                .unwrap();
         let doc = read_clean(&text);
         let written = write_document(&doc);
         assert_eq!(read_clean(&written), doc, "{path}");

@@ -29,6 +29,8 @@ pub struct Element {
     pub name: String,
     /// The start tag, `<` to `>`.
     pub span: Span,
+    /// Byte just after the element's end tag (or its empty tag).
+    pub end: usize,
     pub attributes: Vec<Attribute>,
     pub children: Vec<Element>,
     /// Character data directly inside this element, references resolved, concatenated.
@@ -50,6 +52,7 @@ impl Element {
         Element {
             name,
             span,
+            end: span.end,
             attributes: Vec::new(),
             children: Vec::new(),
             text: String::new(),
@@ -128,7 +131,8 @@ pub fn parse(text: &str, diags: &mut Diagnostics) -> Option<Element> {
                 }
             }
             Event::End(_) => {
-                let el = stack.pop().expect("quick-xml checks end names");
+                let mut el = stack.pop().expect("quick-xml checks end names");
+                el.end = after;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None => root = Some(el),
