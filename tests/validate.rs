@@ -169,3 +169,31 @@ fn non_utf8_files_are_an_io_error() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("not UTF-8"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn warnings_alone_still_validate() {
+    // Regression (found by the fuzzer): a coordinate that drives no rotation is a warning, and
+    // the model must still compile, also next to reader errors.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/examples/arm_cylinder.xml"
+    ))
+    .unwrap();
+    let spare = text.replace(
+        "  </Coordinates>",
+        "    <Coordinate name=\"spare\" default=\"0\" min=\"-1\" max=\"1\"/>\n  </Coordinates>",
+    );
+    let loaded = load_model_text("spare.xml", spare.clone());
+    assert!(loaded.model.is_some());
+    let located = loaded.located();
+    assert_eq!(located.len(), 1);
+    assert_eq!(located[0].severity, Severity::Warning);
+    assert!(
+        located[0]
+            .message
+            .contains("coordinate 'spare' drives no joint rotation")
+    );
+    let broken = spare.replace("<Rotation coordinate", ">Rotation coordinate");
+    let loaded = load_model_text("broken.xml", broken);
+    assert!(loaded.model.is_none());
+}

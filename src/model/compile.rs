@@ -210,7 +210,7 @@ impl Compiler {
             bodies[j.child].joint = Some(ji);
         }
         for c in &mut coordinates {
-            c.joint = renumber[&c.joint];
+            c.joint = c.joint.map(|j| renumber[&j]);
         }
         for p in &mut protocols {
             p.humeral_joint = renumber[&p.humeral_joint];
@@ -534,7 +534,7 @@ impl Compiler {
                     min: c.min.value,
                     max: c.max.value,
                     locked: c.locked.as_ref().is_some_and(|l| l.value),
-                    joint: joint.unwrap_or(usize::MAX),
+                    joint,
                 })
             })
             .collect()
@@ -618,8 +618,8 @@ impl Compiler {
                     }
                     // It must move some point relative to the ellipsoid.
                     if let (Some(Some(coord)), Some(b)) = (coordinates.get(ci), body)
-                        && coord.joint != usize::MAX
-                        && let Some(j) = &joints[coord.joint]
+                        && let Some(cj) = coord.joint
+                        && let Some(j) = &joints[cj]
                     {
                         let moves_ellipsoid = Self::chain(joints, b).contains(&j.child);
                         let moves_point = points.iter().any(|p| Self::chain(joints, p.body).contains(&j.child));
@@ -633,7 +633,7 @@ impl Compiler {
                             );
                         }
                     } else if let Some(Some(coord)) = coordinates.get(ci)
-                        && coord.joint == usize::MAX
+                        && coord.joint.is_none()
                     {
                         self.d.error(e.dependent.span, format!("{what}: dependent coordinate '{name}' drives no joint, so it cannot move the points"));
                     }

@@ -91,7 +91,8 @@ pub struct Coordinate {
     pub min: f64,
     pub max: f64,
     pub locked: bool,
-    pub joint: JointIndex,
+    /// The joint whose rotation it drives (`None`: it drives none, a warning).
+    pub joint: Option<JointIndex>,
 }
 
 #[derive(Clone, Debug)]
