@@ -199,16 +199,13 @@ fn obstacle() -> impl Strategy<Value = PathElement> {
                 at: At::default()
             }
         ))),
-        (name(), v3(), opt(v3()), finite(), wrap()).prop_map(
-            |(b, l, o, r, w)| PathElement::Sphere(Sphere {
-                body: s(b),
-                location: s(l),
-                orientation: o,
-                radius: s(r),
-                wrap: s(w),
-                at: At::default()
-            })
-        ),
+        (name(), v3(), opt(v3()), finite()).prop_map(|(b, l, o, r)| PathElement::Sphere(Sphere {
+            body: s(b),
+            location: s(l),
+            orientation: o,
+            radius: s(r),
+            at: At::default()
+        })),
         cylinder().prop_map(|c| PathElement::Stub(Stub {
             body: c.body,
             location: c.location,

@@ -434,8 +434,8 @@ pub struct DoubleCylinder {
     pub at: At,
 }
 
-/// `<Sphere>`: the path follows a great circle; `wrap` says on which side of the sphere's local
-/// z axis it passes.
+/// `<Sphere>`: the path follows the great circle through its end points, the short way round (a
+/// great circle has one shortest way, so there is no wrap sense).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Sphere {
@@ -447,7 +447,6 @@ pub struct Sphere {
     pub orientation: Option<Spanned<Orientation>>,
     /// m, > 0.
     pub radius: Spanned<f64>,
-    pub wrap: Spanned<WrapSense>,
     #[serde(skip)]
     #[schemars(skip)]
     pub at: At,

@@ -935,7 +935,7 @@ impl Reader<'_> {
             el,
             &what,
             &Shape {
-                attributes: &["body", "location", "orientation", "radius", "wrap"],
+                attributes: &["body", "location", "orientation", "radius"],
                 children: &[],
             },
             false,
@@ -944,13 +944,11 @@ impl Reader<'_> {
         let location = self.req_attr::<Vec3>(el, "location", &what, "m");
         let orientation = self.attr::<Orientation>(el, "orientation", &what, "rad");
         let radius = self.req_attr::<f64>(el, "radius", &what, "m");
-        let wrap = self.req_attr::<WrapSense>(el, "wrap", &what, "");
         Some(Sphere {
             body: body.or_poison(),
             location: location.or_poison(),
             orientation,
             radius: radius.or_poison(),
-            wrap: wrap.or_poison(),
             at: At(el.span),
         })
     }

@@ -324,8 +324,7 @@ fn write_muscle(o: &mut Out, m: &Muscle) {
                     .attr("body", &s.body)
                     .attr("location", &s.location)
                     .opt("orientation", &s.orientation)
-                    .attr("radius", &s.radius)
-                    .attr("wrap", &s.wrap),
+                    .attr("radius", &s.radius),
             ),
             PathElement::Stub(s) => o.empty(
                 Tag::new("Stub")

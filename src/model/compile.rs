@@ -821,7 +821,6 @@ impl Compiler {
                                     Obstacle::Sphere {
                                         frame,
                                         radius: s.radius.value,
-                                        sense: Self::sense(s.wrap.value),
                                     },
                                 )
                             });

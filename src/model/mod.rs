@@ -163,10 +163,10 @@ pub enum Obstacle {
         u: CylinderObstacle,
         v: CylinderObstacle,
     },
+    /// A great circle has one shortest way round, so a sphere takes no sense.
     Sphere {
         frame: ObstacleFrame,
         radius: f64,
-        sense: Sense,
     },
     Stub {
         frame: ObstacleFrame,

@@ -24,7 +24,7 @@
     <Muscle name="mus">
       <Origin body="ground" location="-0.2 -0.01 -0.03"/>
       <Cylinder body="ground" location="0 0 0" radius="0.05" wrap="left"/>
-      <Sphere body="arm" location="0 0 0" radius="0.03" wrap="right"/>
+      <Sphere body="arm" location="0 0 0" radius="0.03"/>
       <Insertion body="arm" location="0.2 0 0.03"/>
       <optimal_fiber_length min="0.06" max="0.24">0.12</optimal_fiber_length>
       <tendon_slack_length>0.25</tendon_slack_length>
