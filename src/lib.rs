@@ -5,8 +5,10 @@
 
 pub mod diagnostic;
 pub mod format;
+pub mod kinematics;
 pub mod load;
 pub mod model;
 pub mod output;
+pub mod path;
 
 pub use load::{LoadError, Loaded, load_model, load_model_text};

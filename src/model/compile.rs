@@ -180,6 +180,21 @@ impl Compiler {
         // Phase 6: constraints.
         let constraints = self.constraints(d, &joints, &coordinates);
 
+        let dependent: usize = constraints
+            .iter()
+            .flatten()
+            .map(|c| c.dependent.len())
+            .sum();
+        if dependent > crate::kinematics::constraint::MAX_DEPENDENT {
+            self.d.error(
+                d.at.0,
+                format!(
+                    "the constraints have {dependent} dependent coordinates; at most {} are supported",
+                    crate::kinematics::constraint::MAX_DEPENDENT
+                ),
+            );
+        }
+
         // Phase 7: muscles.
         let muscles = self.muscles(d);
 

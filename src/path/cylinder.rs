@@ -1,0 +1,138 @@
+//! Wrapping over one infinite cylinder (Garner & Pandy's single cylinder), exactly: the path's
+//! projection on the cylinder's cross-section is tangent line, arc, tangent line; unrolled, the
+//! whole path is one straight line, so the axial rise is spread evenly over the planar length
+//! and the helix is a true geodesic.
+//!
+//! Contact rule (stateless): the path wraps when the arc from the tangent point on the origin
+//! side to the one on the insertion side, travelled in the prescribed sense, is shorter than
+//! half a turn. It lifts off when that arc shrinks to zero (the straight line then just touches
+//! the cylinder), so length and moment arms are continuous through contact and lift-off.
+
+use nalgebra::{Vector2, Vector3};
+use std::f64::consts::{PI, TAU};
+
+/// The planar (cross-section) part of a wrap about a circle of radius `r` at the origin.
+#[derive(Clone, Copy, Debug)]
+pub struct Planar {
+    /// Angle of the tangent point on the origin side, rad.
+    pub phi_q: f64,
+    /// Arc angle travelled, rad, in (0, π).
+    pub delta: f64,
+    /// Tangent-line lengths P→Q and T→S in the plane, m.
+    pub a: f64,
+    pub b: f64,
+}
+
+/// The circle wrap from `p` to `s` in sense `sense` (+1 counter-clockwise), or `None` when the
+/// straight line is the path (no contact, or an end point within the radius).
+pub fn planar_wrap(p: Vector2<f64>, s: Vector2<f64>, r: f64, sense: f64) -> Option<Planar> {
+    // An end point on the surface (to rounding) is on it, not inside: a seam or contact point
+    // handed in by a composite obstacle.
+    let on = r * (1.0 - 1e-12);
+    let (dp, ds) = (p.norm(), s.norm());
+    if dp < on || ds < on {
+        return None;
+    }
+    let (dp, ds) = (dp.max(r), ds.max(r));
+    let beta_p = (r / dp).min(1.0).acos();
+    let beta_s = (r / ds).min(1.0).acos();
+    let phi_q = p.y.atan2(p.x) + sense * beta_p;
+    let phi_t = s.y.atan2(s.x) - sense * beta_s;
+    let delta = (sense * (phi_t - phi_q)).rem_euclid(TAU);
+    if delta <= 0.0 || delta >= PI {
+        return None;
+    }
+    let a = (dp * dp - r * r).max(0.0).sqrt();
+    let b = (ds * ds - r * r).max(0.0).sqrt();
+    Some(Planar { phi_q, delta, a, b })
+}
+
+/// A wrap over a cylinder, in the cylinder's frame.
+#[derive(Clone, Copy, Debug)]
+pub struct CylinderWrap {
+    pub length: f64,
+    /// Tangent points on the origin and insertion sides.
+    pub q: Vector3<f64>,
+    pub t: Vector3<f64>,
+    /// Unit direction of the path leaving P (toward Q) and arriving at S (from T).
+    pub e_p: Vector3<f64>,
+    pub e_s: Vector3<f64>,
+    planar: Planar,
+    sense: f64,
+    radius: f64,
+    z_q: f64,
+    z_t: f64,
+}
+
+/// The geodesic from `p` to `s` over the cylinder of radius `r` about the z axis, or `None` for
+/// the straight line.
+pub fn wrap(p: &Vector3<f64>, s: &Vector3<f64>, r: f64, sense: f64) -> Option<CylinderWrap> {
+    let planar = planar_wrap(p.xy(), s.xy(), r, sense)?;
+    let l = planar.a + r * planar.delta + planar.b;
+    let dz = s.z - p.z;
+    let length = l.hypot(dz);
+    let z_q = p.z + dz * planar.a / l;
+    let z_t = p.z + dz * (planar.a + r * planar.delta) / l;
+    let phi_t = planar.phi_q + sense * planar.delta;
+    let q = Vector3::new(r * planar.phi_q.cos(), r * planar.phi_q.sin(), z_q);
+    let t = Vector3::new(r * phi_t.cos(), r * phi_t.sin(), z_t);
+    // Along the unrolled line the direction is constant: planar part along the travel tangent.
+    let along = |phi: f64| {
+        Vector3::new(
+            -sense * phi.sin() * l / length,
+            sense * phi.cos() * l / length,
+            dz / length,
+        )
+    };
+    Some(CylinderWrap {
+        length,
+        q,
+        t,
+        e_p: along(planar.phi_q),
+        e_s: along(phi_t),
+        planar,
+        sense,
+        radius: r,
+        z_q,
+        z_t,
+    })
+}
+
+impl CylinderWrap {
+    /// Points on the helix from Q to T (both included), `n` ≥ 2 of them.
+    pub fn arc_points(&self, n: usize) -> impl Iterator<Item = Vector3<f64>> + '_ {
+        (0..n).map(move |i| {
+            let f = i as f64 / (n - 1) as f64;
+            let phi = self.planar.phi_q + self.sense * self.planar.delta * f;
+            Vector3::new(
+                self.radius * phi.cos(),
+                self.radius * phi.sin(),
+                self.z_q + (self.z_t - self.z_q) * f,
+            )
+        })
+    }
+
+    /// Arc angle, rad.
+    pub fn delta(&self) -> f64 {
+        self.planar.delta
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sense_picks_the_side_and_a_clear_line_does_not_wrap() {
+        let p = Vector3::new(-0.2, -0.01, -0.03);
+        let s = Vector3::new(0.2, 0.0, 0.03);
+        // Over +y the path turns clockwise about z (sense −1), over −y counter-clockwise.
+        let over = wrap(&p, &s, 0.05, -1.0).expect("wraps over +y");
+        assert!(over.q.y > 0.0 && over.t.y > 0.0);
+        let under = wrap(&p, &s, 0.05, 1.0).expect("wraps under −y");
+        assert!(under.q.y < 0.0 && under.t.y < 0.0);
+        // A line 0.06 above the axis clears a 0.05 cylinder in either sense.
+        let (p, s) = (Vector3::new(-0.2, 0.06, 0.0), Vector3::new(0.2, 0.06, 0.0));
+        assert!(wrap(&p, &s, 0.05, -1.0).is_none() && wrap(&p, &s, 0.05, 1.0).is_none());
+    }
+}

@@ -1,0 +1,85 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use model_tool::kinematics::Frames;
+use model_tool::load_model_text;
+use model_tool::model::Model;
+use model_tool::path::MusclePaths;
+
+/// Compiles model text, panicking with the diagnostics if it is invalid.
+pub fn model(text: &str) -> Model {
+    let loaded = load_model_text("test.xml", text.to_string());
+    let problems: Vec<String> = loaded.located().iter().map(|l| l.to_string()).collect();
+    loaded
+        .model
+        .unwrap_or_else(|| panic!("{}", problems.join("\n")))
+}
+
+pub fn model_file(rel: &str) -> Model {
+    model(
+        &std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel))
+            .unwrap(),
+    )
+}
+
+/// One arm on a pin joint about z (coordinate `q`), one muscle from ground to arm over
+/// `obstacle` (an element placed between origin and insertion), as OpenSim's wrap test model.
+pub fn arm(origin: &str, obstacle: &str, insertion: &str) -> Model {
+    model(&format!(
+        r#"<Model name="arm" format="1">
+  <Bodies>
+    <Body name="ground" ground="true"/>
+    <Body name="arm"><mass>1</mass><mass_center>0.1 0 0</mass_center><inertia>0.01 0.01 0.01 0 0 0</inertia></Body>
+  </Bodies>
+  <Joints><Joint name="pin" parent="ground" child="arm" location_in_parent="0 0 0"><Rotation coordinate="q" axis="0 0 1"/></Joint></Joints>
+  <Coordinates><Coordinate name="q" default="0" min="-3.2" max="3.2"/></Coordinates>
+  <Muscles>
+    <Muscle name="mus">
+      <Origin body="ground" location="{origin}"/>
+      {obstacle}
+      <Insertion body="arm" location="{insertion}"/>
+      <optimal_fiber_length>0.12</optimal_fiber_length>
+      <tendon_slack_length>0.25</tendon_slack_length>
+      <max_isometric_force>1000</max_isometric_force>
+    </Muscle>
+  </Muscles>
+</Model>"#
+    ))
+}
+
+/// Lengths (per muscle) and moment arms (per muscle, per coordinate) at `q`, no constraint solve.
+pub fn evaluate(model: &Model, q: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>, MusclePaths) {
+    let mut frames = Frames::new(model);
+    frames.update(model, q);
+    let mut paths = MusclePaths::new(model);
+    paths.update(model, &frames, true);
+    let n = model.coordinates.len();
+    let ma = (0..model.muscles.len())
+        .map(|i| paths.moment_arms_of(i)[..n].to_vec())
+        .collect();
+    (paths.lengths.clone(), ma, paths)
+}
+
+/// −∂L_i/∂q_j by central differences.
+pub fn fd_moment_arm(model: &Model, q: &[f64], i: usize, j: usize, h: f64) -> f64 {
+    let mut a = q.to_vec();
+    let mut b = q.to_vec();
+    a[j] += h;
+    b[j] -= h;
+    -(evaluate(model, &a).0[i] - evaluate(model, &b).0[i]) / (2.0 * h)
+}
+
+/// A small deterministic generator (xorshift64*), so the tests need no crate and repeat.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+}
