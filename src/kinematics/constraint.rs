@@ -243,24 +243,56 @@ impl ConstraintSolver {
         let mut row = 0;
         for c in &model.constraints {
             for p in &c.points {
-                let (g, u_scaled, x) = point_residual(frames, c, p);
+                let (g, w, x) = point_residual(frames, c, p);
                 sys.g[row] = g;
-                // ∂g/∂q = 2 u·D⁻¹Rᵀ R_eᵀ (ω × (x − c)) · s, s = +1 if q moves the point's body
-                // only, −1 if it moves the ellipsoid's body only, 0 if both or neither.
-                let to_ellipsoid = frames.rotation[c.body].transpose();
                 for (k, &d) in self.dependent.iter().enumerate() {
-                    let s =
-                        self.chains.moves(d, p.body) as i32 - self.chains.moves(d, c.body) as i32;
-                    sys.j[row][k] = if s == 0 {
-                        0.0
-                    } else {
-                        let v = to_ellipsoid * frames.point_velocity(d, &x);
-                        2.0 * s as f64 * u_scaled.dot(&v)
-                    };
+                    sys.j[row][k] = self.derivative(frames, c, p, &w, &x, d);
                 }
                 row += 1;
             }
         }
+    }
+
+    /// ∂g/∂q_d for one point: 2 w·R_eᵀ(ω_d × (x − c_d))·s, with s = +1 if q_d moves the point's
+    /// body only, −1 if it moves the ellipsoid's body only, 0 if both or neither.
+    fn derivative(
+        &self,
+        frames: &Frames,
+        c: &crate::model::EllipsoidContact,
+        p: &crate::model::ContactPoint,
+        w: &Vector3<f64>,
+        x: &Vector3<f64>,
+        d: CoordinateIndex,
+    ) -> f64 {
+        let s = self.chains.moves(d, p.body) as i32 - self.chains.moves(d, c.body) as i32;
+        if s == 0 {
+            return 0.0;
+        }
+        let v = frames.rotation[c.body].transpose() * frames.point_velocity(d, x);
+        2.0 * s as f64 * w.dot(&v)
+    }
+
+    /// Every constraint residual (one per point, in model order) and its gradient with respect
+    /// to every coordinate: the rows of the constraint Jacobian.
+    pub fn residuals_and_jacobian(
+        &self,
+        model: &Model,
+        frames: &Frames,
+    ) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let mut g = Vec::new();
+        let mut rows = Vec::new();
+        for c in &model.constraints {
+            for p in &c.points {
+                let (gi, w, x) = point_residual(frames, c, p);
+                g.push(gi);
+                rows.push(
+                    (0..model.coordinates.len())
+                        .map(|d| self.derivative(frames, c, p, &w, &x, d))
+                        .collect(),
+                );
+            }
+        }
+        (g, rows)
     }
 }
 
