@@ -5,6 +5,7 @@
 
 pub mod diagnostic;
 pub mod format;
+pub mod inspect;
 pub mod kinematics;
 pub mod load;
 pub mod model;

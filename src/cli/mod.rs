@@ -1,5 +1,6 @@
 //! Subcommands. Exit codes: 0 success, 1 the input is invalid or the job failed, 2 usage or I/O.
 
+mod inspect;
 mod schema;
 mod validate;
 
@@ -20,6 +21,8 @@ enum Command {
     Validate(validate::Args),
     /// Print the JSON Schema of the model format.
     Schema(schema::Args),
+    /// Muscle lengths and moment arms per pose.
+    Inspect(inspect::Args),
 }
 
 /// Output format of commands that print results.
@@ -33,6 +36,48 @@ pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Validate(a) => validate::run(a),
         Command::Schema(a) => schema::run(a),
+        Command::Inspect(a) => inspect::run(a),
+    }
+}
+
+/// Loads and compiles a model, printing every diagnostic on stderr; the exit code on failure.
+pub fn load(
+    path: &std::path::Path,
+) -> Result<
+    (
+        model_tool::model::Model,
+        model_tool::format::Document,
+        model_tool::diagnostic::SourceFile,
+    ),
+    ExitCode,
+> {
+    let loaded = match model_tool::load_model(path) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("{}: error: {e}", path.display());
+            return Err(ExitCode::from(EXIT_USAGE));
+        }
+    };
+    for l in loaded.located() {
+        eprintln!("{l}");
+    }
+    loaded.into_model().map_err(|_| ExitCode::from(1))
+}
+
+/// Prints `text`, or writes it atomically to `output`.
+pub fn emit(output: Option<&std::path::Path>, text: &str) -> ExitCode {
+    match output {
+        None => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Some(path) => match model_tool::output::write_atomic(path, text.as_bytes()) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("{}: error: cannot write: {e}", path.display());
+                ExitCode::from(EXIT_USAGE)
+            }
+        },
     }
 }
 

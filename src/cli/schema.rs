@@ -1,6 +1,4 @@
-use super::EXIT_USAGE;
 use model_tool::format::json_schema;
-use model_tool::output::write_atomic;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -12,18 +10,5 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    let schema = json_schema();
-    match args.output {
-        None => {
-            print!("{schema}");
-            ExitCode::SUCCESS
-        }
-        Some(path) => match write_atomic(&path, schema.as_bytes()) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("{}: error: cannot write: {e}", path.display());
-                ExitCode::from(EXIT_USAGE)
-            }
-        },
-    }
+    super::emit(args.output.as_deref(), &json_schema())
 }

@@ -3,8 +3,10 @@
 
 pub mod document;
 pub mod patch;
+pub mod poses;
 pub mod read;
 pub mod spanned;
+pub mod table;
 pub mod value;
 pub mod write;
 pub mod xml;

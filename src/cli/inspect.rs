@@ -1,0 +1,70 @@
+use super::EXIT_USAGE;
+use model_tool::diagnostic::{Diagnostics, SourceFile};
+use model_tool::format::poses::read_poses;
+use model_tool::inspect::{inspect, to_csv, to_json};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    Csv,
+    Json,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The model file.
+    model: PathBuf,
+    /// Poses to evaluate: a CSV with a header of coordinate names (rad) and an optional `pose`
+    /// label column. Without it, the default pose with the constraints solved.
+    #[arg(long)]
+    poses: Option<PathBuf>,
+    /// `csv`: one row per pose and muscle; `json`: the same plus the path points.
+    #[arg(long, value_enum, default_value = "csv")]
+    format: Format,
+    /// Write here (atomically) instead of standard output.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let (model, _, _) = match super::load(&args.model) {
+        Ok(m) => m,
+        Err(code) => return code,
+    };
+    let poses = match &args.poses {
+        None => None,
+        Some(path) => {
+            let text = match std::fs::read_to_string(path) {
+                Ok(t) => t,
+                Err(e) => {
+                    eprintln!("{}: error: cannot read: {e}", path.display());
+                    return ExitCode::from(EXIT_USAGE);
+                }
+            };
+            let source = SourceFile::new(path.display().to_string(), text);
+            let names: Vec<&str> = model.coordinates.iter().map(|c| c.name.as_str()).collect();
+            let mut diags = Diagnostics::default();
+            let poses = read_poses(&source, &names, &mut diags);
+            for d in diags.into_sorted() {
+                eprintln!("{}", source.locate(&d));
+            }
+            match poses {
+                Some(p) => Some(p),
+                None => return ExitCode::from(1),
+            }
+        }
+    };
+    let results = match inspect(&model, poses.as_deref()) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("{}: error: {e}", args.model.display());
+            return ExitCode::from(1);
+        }
+    };
+    let text = match args.format {
+        Format::Csv => to_csv(&model, &results),
+        Format::Json => to_json(&model, &results),
+    };
+    super::emit(args.output.as_deref(), &text)
+}

@@ -1,0 +1,170 @@
+//! `inspect`: the command's CSV and JSON output, pose handling, and errors.
+
+mod common;
+
+use std::process::Command;
+
+fn tool(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_model-tool"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_example_model_at_a_few_poses() {
+    let out = tool(&[
+        "inspect",
+        "models/examples/arm_cylinder.xml",
+        "--poses",
+        "tests/poses/arm_sweep.csv",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = String::from_utf8(out.stdout).unwrap();
+    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+        insta::assert_snapshot!("inspect_arm_cylinder_csv", csv);
+    });
+    // The exact-helix lengths (shared/reference/opensim/NOTES.md §1) are in the output.
+    for expected in ["0.44437546", "0.41961796", "0.40477778", "0.36095715"] {
+        assert!(csv.contains(expected), "{expected} not in\n{csv}");
+    }
+}
+
+#[test]
+fn json_carries_the_same_and_the_path_points() {
+    let out = tool(&[
+        "inspect",
+        "models/examples/arm_cylinder.xml",
+        "--poses",
+        "tests/poses/arm_sweep.csv",
+        "--format",
+        "json",
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let poses = v.as_array().unwrap();
+    assert_eq!(poses.len(), 4);
+    assert_eq!(poses[1]["pose"], "rest");
+    assert_eq!(poses[1]["coordinates"]["q"], 0.0);
+    let m = &poses[1]["muscles"][0];
+    assert_eq!(m["name"], "mus");
+    assert!((m["length_m"].as_f64().unwrap() - 0.419617969).abs() < 1e-9);
+    assert!(m["in_contact"].as_bool().unwrap());
+    let points = m["path_points_m"].as_array().unwrap();
+    assert!(
+        points.len() > 4,
+        "origin, contact, arc samples, contact, insertion"
+    );
+    // Consecutive points add up to the length (the arc is sampled, so a little shorter).
+    let p: Vec<[f64; 3]> = points
+        .iter()
+        .map(|p| {
+            [
+                p[0].as_f64().unwrap(),
+                p[1].as_f64().unwrap(),
+                p[2].as_f64().unwrap(),
+            ]
+        })
+        .collect();
+    let polyline: f64 = p
+        .windows(2)
+        .map(|w| {
+            ((w[1][0] - w[0][0]).powi(2)
+                + (w[1][1] - w[0][1]).powi(2)
+                + (w[1][2] - w[0][2]).powi(2))
+            .sqrt()
+        })
+        .sum();
+    let length = m["length_m"].as_f64().unwrap();
+    assert!(
+        polyline <= length + 1e-12 && polyline > length - 1e-4,
+        "{polyline} vs {length}"
+    );
+    // Lifted off at q = 1: two points, straight.
+    assert_eq!(
+        poses[3]["muscles"][0]["path_points_m"]
+            .as_array()
+            .unwrap()
+            .len(),
+        2
+    );
+}
+
+#[test]
+fn the_default_pose_solves_the_constraint() {
+    let out = tool(&["inspect", "tests/fixtures/girdle.xml", "--format", "json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v[0]["pose"], "default");
+    assert!(v[0]["constraint_residual"].as_f64().unwrap() <= 1e-12);
+    // Every coordinate listed: used as given, residual reported.
+    let dir = std::env::temp_dir().join(format!("model-tool-inspect-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let m = common::model_file("tests/fixtures/girdle.xml");
+    let header: Vec<&str> = m.coordinates.iter().map(|c| c.name.as_str()).collect();
+    let values: Vec<String> = m
+        .coordinates
+        .iter()
+        .map(|c| c.default.to_string())
+        .collect();
+    let given = dir.join("given.csv");
+    std::fs::write(
+        &given,
+        format!("{}\n{}\n", header.join(","), values.join(",")),
+    )
+    .unwrap();
+    let out = tool(&[
+        "inspect",
+        "tests/fixtures/girdle.xml",
+        "--poses",
+        given.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(
+        v[0]["constraint_residual"].as_f64().unwrap() > 1e-6,
+        "DAS3's rest pose is off the ellipsoid"
+    );
+    assert_eq!(v[0]["coordinates"]["ac_tilt"], -0.4353);
+    // One dependent coordinate listed, the other not: an error.
+    let partial = dir.join("partial.csv");
+    std::fs::write(&partial, "ac_tilt\n-0.4\n").unwrap();
+    let out = tool(&[
+        "inspect",
+        "tests/fixtures/girdle.xml",
+        "--poses",
+        partial.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("lists dependent coordinate(s) ac_tilt but not ac_winging")
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_bad_poses_file_gets_line_and_column_errors_and_no_output() {
+    let out = tool(&[
+        "inspect",
+        "models/examples/arm_cylinder.xml",
+        "--poses",
+        "tests/poses/bad.csv",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(
+        err,
+        "tests/poses/bad.csv:1:8: error: unknown column 'qq': not a coordinate of the model or `pose`; did you mean `q`? (expected one of `pose`, `q`)\n\
+         tests/poses/bad.csv:3:3: error: column 'q': expected a finite number; `abc` is not a number\n\
+         tests/poses/bad.csv:4:1: error: this row has 2 fields; the header has 3\n"
+    );
+}
