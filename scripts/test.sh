@@ -1,9 +1,17 @@
 #!/usr/bin/env bash
 # The whole test suite, exactly as CI runs it (.ci/run calls this). From a fresh clone it needs
-# only the Rust toolchain; later suites that need OpenSim install it into .venv themselves.
+# the Rust toolchain and python3 (with venv and pip), and reaches PyPI once for opensim==4.6.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 cargo fmt --all -- --check
 cargo clippy --locked --all-targets -- -D warnings
-cargo test --locked
+# OpenSim 4.6 from PyPI, the peer the comparison tests run against (installed once into .venv).
+MODEL_TOOL_PYTHON="$(bash scripts/opensim-env.sh)"
+export MODEL_TOOL_PYTHON
+log="$(mktemp)"
+trap 'rm -f "$log"' EXIT
+cargo test --locked 2>&1 | tee "$log"
+# One closing line over all test binaries.
+awk '/^test result:/ { for (i = 1; i <= NF; i++) { if ($(i+1) ~ /^passed/) p += $i; if ($(i+1) ~ /^failed/) f += $i } }
+     END { printf "all tests: %d passed, %d failed\n", p, f }' "$log"

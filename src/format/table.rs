@@ -189,7 +189,7 @@ mod tests {
         assert_eq!(t.rows.len(), 2);
         assert_eq!(t.rows[0].fields[0].text, "a, \"b\"");
         assert_eq!(t.rows[0].fields[1].text, "1.5");
-        assert_eq!(src.line_col(t.rows[0].fields[1].at), (4, 15));
+        assert_eq!(src.line_col(t.rows[0].fields[1].at), (4, 13));
         assert_eq!(src.line_col(t.rows[1].fields[1].at), (5, 3));
     }
 

@@ -3,10 +3,11 @@
 //! whole path is one straight line, so the axial rise is spread evenly over the planar length
 //! and the helix is a true geodesic.
 //!
-//! Contact rule (stateless): the path wraps when the arc from the tangent point on the origin
-//! side to the one on the insertion side, travelled in the prescribed sense, is shorter than
-//! half a turn. It lifts off when that arc shrinks to zero (the straight line then just touches
-//! the cylinder), so length and moment arms are continuous through contact and lift-off.
+//! Contact rule (stateless, Garner & Pandy's): the path wraps when the arc from the tangent point
+//! on the origin side to the one on the insertion side, travelled in the prescribed sense, is
+//! shorter than half a turn. So the path is held on the prescribed side, and lifts off when that
+//! arc shrinks to zero (the straight line then just clears the cylinder on that side): length and
+//! moment arms are continuous through contact and lift-off.
 
 use nalgebra::{Vector2, Vector3};
 use std::f64::consts::{PI, TAU};
@@ -131,8 +132,11 @@ mod tests {
         assert!(over.q.y > 0.0 && over.t.y > 0.0);
         let under = wrap(&p, &s, 0.05, 1.0).expect("wraps under −y");
         assert!(under.q.y < 0.0 && under.t.y < 0.0);
-        // A line 0.06 above the axis clears a 0.05 cylinder in either sense.
+        // A line 0.06 above the axis clears a 0.05 cylinder over +y: no contact in that sense;
+        // the other sense still holds the path under −y (less than half a turn).
         let (p, s) = (Vector3::new(-0.2, 0.06, 0.0), Vector3::new(0.2, 0.06, 0.0));
-        assert!(wrap(&p, &s, 0.05, -1.0).is_none() && wrap(&p, &s, 0.05, 1.0).is_none());
+        assert!(wrap(&p, &s, 0.05, -1.0).is_none());
+        let forced = wrap(&p, &s, 0.05, 1.0).expect("held on the −y side");
+        assert!(forced.q.y < 0.0 && forced.delta() < PI);
     }
 }

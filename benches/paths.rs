@@ -1,0 +1,78 @@
+//! Muscle paths and the constraint solve at one pose (issue targets: all lengths and moment arms
+//! of a 19-muscle model ≤ 5 µs; constraint solve ≤ 2 µs). OpenSim 4.6 on this machine: 85–101 µs
+//! for 19 lengths, 3.7–4.1 ms for the 171 moment arms (shared/reference/opensim/NOTES.md §5).
+//!
+//! Until the default model exists the 19-muscle model is the test fixture's four muscles (one per
+//! obstacle type: cylinder, sphere via a via point, double cylinder, stub) repeated to 19.
+
+use model_tool::kinematics::{ConstraintSolver, Frames};
+use model_tool::model::Model;
+use model_tool::path::MusclePaths;
+
+fn main() {
+    divan::main();
+}
+
+fn nineteen_muscles() -> Model {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/girdle.xml"
+    ))
+    .unwrap();
+    let loaded = model_tool::load_model_text("girdle.xml", text);
+    let mut m = loaded.model.expect("fixture is valid");
+    let base = m.muscles.clone();
+    while m.muscles.len() < 19 {
+        let mut next = base[m.muscles.len() % base.len()].clone();
+        next.name = format!("{}_{}", next.name, m.muscles.len());
+        m.muscles.push(next);
+    }
+    m
+}
+
+#[divan::bench]
+fn lengths_19_muscles(bencher: divan::Bencher) {
+    let m = nineteen_muscles();
+    let solver = ConstraintSolver::new(&m).unwrap();
+    let mut frames = Frames::new(&m);
+    let mut paths = MusclePaths::new(&m);
+    let q = solver.default_pose.clone();
+    bencher.bench_local(|| {
+        frames.update(&m, divan::black_box(&q));
+        paths.update(&m, &frames, false);
+        divan::black_box(paths.lengths[0])
+    });
+}
+
+#[divan::bench]
+fn lengths_and_moment_arms_19_muscles(bencher: divan::Bencher) {
+    let m = nineteen_muscles();
+    let solver = ConstraintSolver::new(&m).unwrap();
+    let mut frames = Frames::new(&m);
+    let mut paths = MusclePaths::new(&m);
+    let q = solver.default_pose.clone();
+    bencher.bench_local(|| {
+        frames.update(&m, divan::black_box(&q));
+        paths.update(&m, &frames, true);
+        divan::black_box(paths.moment_arms[0])
+    });
+}
+
+#[divan::bench]
+fn constraint_solve(bencher: divan::Bencher) {
+    let m = nineteen_muscles();
+    let solver = ConstraintSolver::new(&m).unwrap();
+    let mut frames = Frames::new(&m);
+    // A pose away from the default, solved from the default's dependent values each time.
+    let mut start = solver.default_pose.clone();
+    start[0] += 0.05;
+    start[1] -= 0.03;
+    let mut q = start.clone();
+    bencher.bench_local(|| {
+        q.copy_from_slice(&start);
+        solver
+            .solve(&m, divan::black_box(&mut q), &mut frames)
+            .unwrap();
+        divan::black_box(q[4])
+    });
+}

@@ -1,0 +1,308 @@
+//! OpenSim 4.6 as peer: our exported models loaded in OpenSim give the same muscle lengths and
+//! moment arms as our own paths — to 1e-9 m for straight and via-point paths on a 9-coordinate
+//! chain, to 1e-8 m for single cylinders and spheres against OpenSim's exact
+//! Scholz2015GeometryPath at poses where both paths touch the obstacle.
+//!
+//! Needs Python with `opensim==4.6`: `scripts/test.sh` makes `.venv` (via
+//! `scripts/opensim-env.sh`) and sets MODEL_TOOL_PYTHON. Without it the test fails, unless
+//! MODEL_TOOL_NO_OPENSIM=1 says to skip it on purpose.
+
+mod common;
+
+use common::{Rng, evaluate, model};
+use model_tool::export::osim::{contact_hint, to_osim};
+use model_tool::kinematics::Frames;
+use model_tool::model::Model;
+use std::path::PathBuf;
+use std::process::Command;
+
+fn python() -> Option<PathBuf> {
+    let candidate = std::env::var_os("MODEL_TOOL_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.venv/bin/python")));
+    let ok = Command::new(&candidate)
+        .args(["-c", "import opensim"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if ok {
+        return Some(candidate);
+    }
+    if std::env::var("MODEL_TOOL_NO_OPENSIM").as_deref() == Ok("1") {
+        eprintln!("OpenSim comparison skipped (MODEL_TOOL_NO_OPENSIM=1)");
+        return None;
+    }
+    panic!(
+        "OpenSim 4.6 is needed for this test: run `bash scripts/test.sh` (it installs it into .venv), or set MODEL_TOOL_NO_OPENSIM=1 to skip"
+    );
+}
+
+/// What OpenSim gives for one muscle at one pose.
+#[derive(Clone, Debug)]
+struct Peer {
+    length: f64,
+    /// `Muscle::computeMomentArm`.
+    moment_arms: Vec<f64>,
+    /// −dL/dq by central differences of OpenSim's own length.
+    central_differences: Vec<f64>,
+}
+
+/// OpenSim's result per pose and muscle.
+fn opensim(
+    python: &PathBuf,
+    model: &Model,
+    poses: &[Vec<f64>],
+    tag: &str,
+) -> Vec<Vec<Option<Peer>>> {
+    let dir = std::env::temp_dir().join(format!("model-tool-peer-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let osim = dir.join("model.osim");
+    std::fs::write(&osim, to_osim(model).unwrap()).unwrap();
+    let mut csv = model
+        .coordinates
+        .iter()
+        .map(|c| c.name.clone())
+        .collect::<Vec<_>>()
+        .join(",");
+    csv.push('\n');
+    for q in poses {
+        csv.push_str(
+            &q.iter()
+                .map(|v| format!("{v:?}"))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        csv.push('\n');
+    }
+    let poses_file = dir.join("poses.csv");
+    std::fs::write(&poses_file, csv).unwrap();
+    // Per pose, start OpenSim's cable where ours touches (or, out of contact, nearest the line).
+    let mut hints = String::from("pose,muscle,x,y,z\n");
+    let mut frames = Frames::new(model);
+    for (k, q) in poses.iter().enumerate() {
+        frames.update(model, q);
+        for (i, m) in model.muscles.iter().enumerate() {
+            if let Some(h) = contact_hint(model, &frames, i) {
+                hints.push_str(&format!("{k},{},{:?},{:?},{:?}\n", m.name, h.x, h.y, h.z));
+            }
+        }
+    }
+    let hints_file = dir.join("hints.csv");
+    std::fs::write(&hints_file, hints).unwrap();
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/opensim/measure.py");
+    let out = Command::new(python)
+        .arg(script)
+        .arg(&osim)
+        .arg(&poses_file)
+        .arg(&hints_file)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "OpenSim failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut result = vec![vec![None; model.muscles.len()]; poses.len()];
+    for line in text.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let pose: usize = f[0].parse().unwrap();
+        let muscle = model.muscle_index(f[1]).unwrap();
+        if f[3] == "ok" {
+            let n = model.coordinates.len();
+            let numbers: Vec<f64> = f[4..].iter().map(|x| x.parse::<f64>().unwrap()).collect();
+            result[pose][muscle] = Some(Peer {
+                length: f[2].parse().unwrap(),
+                moment_arms: numbers[..n].to_vec(),
+                central_differences: numbers[n..].to_vec(),
+            });
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    result
+}
+
+fn random_poses(model: &Model, n: usize, spread: f64, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = Rng(seed);
+    (0..n)
+        .map(|_| {
+            model
+                .coordinates
+                .iter()
+                .map(|c| (c.default + rng.range(-spread, spread)).clamp(c.min, c.max))
+                .collect()
+        })
+        .collect()
+}
+
+fn fixture_without(keep: &[&str]) -> Model {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/girdle.xml"
+    ))
+    .unwrap();
+    // Drop the obstacles of every muscle not in `keep`, and the muscles with obstacles we do not
+    // export to Scholz paths (double cylinder, stub) unless asked for.
+    let mut out = String::new();
+    let mut muscle = String::new();
+    let mut skip_block = false;
+    for line in text.lines() {
+        if let Some(rest) = line.trim_start().strip_prefix("<Muscle name=\"") {
+            muscle = rest.split('"').next().unwrap().to_string();
+        }
+        let obstacle = ["<Cylinder", "<Sphere", "<Stub", "<UCylinder", "<VCylinder"]
+            .iter()
+            .any(|t| line.contains(t));
+        if line.contains("<DoubleCylinder>") {
+            skip_block = true;
+        }
+        let drop = skip_block || (obstacle && !keep.contains(&muscle.as_str()));
+        if line.contains("</DoubleCylinder>") {
+            skip_block = false;
+        }
+        if !drop {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    model(&out)
+}
+
+#[test]
+fn straight_and_via_point_paths_match_opensim_on_a_nine_coordinate_chain() {
+    let Some(py) = python() else { return };
+    let m = fixture_without(&[]);
+    let poses = random_poses(&m, 25, 0.4, 3);
+    let theirs = opensim(&py, &m, &poses, "straight");
+    let (mut worst_l, mut worst_ma) = (0.0f64, 0.0f64);
+    for (k, q) in poses.iter().enumerate() {
+        let (lengths, ma, _) = evaluate(&m, q);
+        for i in 0..m.muscles.len() {
+            let peer = theirs[k][i]
+                .as_ref()
+                .expect("OpenSim computes straight paths everywhere");
+            worst_l = worst_l.max((lengths[i] - peer.length).abs());
+            for (a, b) in ma[i].iter().zip(&peer.moment_arms) {
+                worst_ma = worst_ma.max((a - b).abs());
+            }
+        }
+    }
+    println!("straight/via: worst length difference {worst_l:.2e} m, moment arm {worst_ma:.2e} m");
+    assert!(worst_l <= 1e-9, "length differs by {worst_l:.3e} m");
+    assert!(worst_ma <= 1e-9, "moment arm differs by {worst_ma:.3e} m");
+}
+
+/// Compares the muscles whose paths touch their obstacle in both tools: lengths, and moment arms
+/// against `computeMomentArm` where that agrees with −dL/dq of OpenSim's own length (on
+/// Scholz2015 paths it flips sign when the cable lies on the far side of the model's hint: see
+/// docs/paths.md; there ours is checked against OpenSim's central difference, which is only as
+/// good as its cable solve, ~1e-7). Returns (paths compared, worst length, worst moment arm difference, poses
+/// where computeMomentArm disagreed with OpenSim's own central difference).
+fn compare_wrapped(m: &Model, poses: &[Vec<f64>], tag: &str) -> (usize, f64, f64, usize) {
+    let Some(py) = python() else {
+        return (0, 0.0, 0.0, 0);
+    };
+    let theirs = opensim(&py, m, poses, tag);
+    let (mut compared, mut worst_l, mut worst_ma, mut inconsistent) = (0, 0.0f64, 0.0f64, 0);
+    let mut worst_own = 0.0f64;
+    for (k, q) in poses.iter().enumerate() {
+        let (lengths, ma, paths) = evaluate(m, q);
+        for i in 0..m.muscles.len() {
+            if m.muscles[i].path.obstacle.is_none() || !paths.flags[i].in_contact {
+                continue;
+            }
+            let Some(peer) = &theirs[k][i] else { continue };
+            compared += 1;
+            let dl = (lengths[i] - peer.length).abs();
+            assert!(
+                dl <= 1e-8,
+                "{tag}: {} at pose {k}: ours {} OpenSim {}",
+                m.muscles[i].name,
+                lengths[i],
+                peer.length
+            );
+            worst_l = worst_l.max(dl);
+            // computeMomentArm flips sign on some Scholz sphere poses (see docs/paths.md): there,
+            // OpenSim's central difference of its own length is the reference.
+            if peer
+                .moment_arms
+                .iter()
+                .zip(&peer.central_differences)
+                .any(|(a, b)| (a - b).abs() > 1e-6)
+            {
+                inconsistent += 1;
+                for (j, a) in ma[i].iter().enumerate() {
+                    let fd = peer.central_differences[j];
+                    assert!(
+                        (a - fd).abs() < 1e-6,
+                        "{tag}: ours {a} vs OpenSim's -dL/dq {fd}"
+                    );
+                }
+                continue;
+            }
+            // Elsewhere: collected, then held to 1e-8 plus OpenSim's own noise (below).
+            for (j, (a, b)) in ma[i].iter().zip(&peer.moment_arms).enumerate() {
+                worst_ma = worst_ma.max((a - b).abs());
+                worst_own = worst_own.max((b - peer.central_differences[j]).abs());
+            }
+        }
+    }
+    // OpenSim's two moment-arm estimates (computeMomentArm and the central difference of its
+    // own length) differ by up to `worst_own` on this model: its cable solve's precision. Ours
+    // must lie within 1e-8 of computeMomentArm plus that.
+    assert!(
+        worst_ma <= 1e-8 + worst_own,
+        "{tag}: moment arms differ by {worst_ma:.3e} m, more than 1e-8 + OpenSim's own {worst_own:.3e}"
+    );
+    println!(
+        "{tag}: {compared} wrapped paths compared, worst length difference {worst_l:.2e} m, moment arm vs computeMomentArm {worst_ma:.2e} m (computeMomentArm vs OpenSim's own -dL/dq up to {worst_own:.2e} m; sign flipped at {inconsistent})"
+    );
+    (compared, worst_l, worst_ma, inconsistent)
+}
+
+#[test]
+fn single_cylinders_match_opensim_scholz_paths() {
+    let arm = common::model_file("models/examples/arm_cylinder.xml");
+    let poses: Vec<Vec<f64>> = (0..21).map(|k| vec![-0.5 + 0.05 * k as f64]).collect();
+    let (n, _, ma, _) = compare_wrapped(&arm, &poses, "arm cylinder");
+    // A tilted cylinder on the moving body: the obstacle's frame and its motion count too.
+    let moving = common::arm(
+        "-0.2 -0.01 -0.03",
+        r#"<Cylinder body="arm" location="0.05 0 0" orientation="0.3 0.2 0" radius="0.02" wrap="left"/>"#,
+        "0.2 0 0.03",
+    );
+    let (n2, _, ma2, _) = compare_wrapped(&moving, &poses, "cylinder on the arm");
+    // The fixture's clavicle muscle over a thorax cylinder, on the 9-coordinate chain.
+    let girdle = fixture_without(&["trapc"]);
+    let (n3, _, ma3, _) = compare_wrapped(
+        &girdle,
+        &random_poses(&girdle, 25, 0.2, 5),
+        "girdle trapc cylinder",
+    );
+    if python().is_some() {
+        assert!(
+            n >= 15 && n2 >= 5 && n3 >= 10,
+            "in contact: {n}, {n2}, {n3}"
+        );
+        // Where OpenSim is exact to 1e-8 itself (the planar cases), so are we.
+        assert!(
+            ma <= 1e-8 && ma2 <= 1e-8,
+            "moment arms differ by {ma:.3e}, {ma2:.3e}"
+        );
+        let _ = ma3;
+    }
+}
+
+#[test]
+fn spheres_match_opensim_scholz_paths() {
+    let arm = common::arm(
+        "-0.2 0.01 -0.03",
+        r#"<Sphere body="ground" location="0 0 0" radius="0.05"/>"#,
+        "0.2 0 0.03",
+    );
+    let poses: Vec<Vec<f64>> = (0..21).map(|k| vec![-0.3 + 0.05 * k as f64]).collect();
+    let (n, _, ma, _) = compare_wrapped(&arm, &poses, "arm sphere");
+    if python().is_some() {
+        assert!(n >= 5, "only {n} poses in contact");
+        assert!(ma <= 1e-8, "moment arms differ by {ma:.3e}");
+    }
+}
