@@ -30,8 +30,8 @@ fn nineteen_muscles() -> Model {
     m
 }
 
-#[divan::bench]
-fn lengths_19_muscles(bencher: divan::Bencher) {
+/// Forward kinematics and every path at the solved default pose, per iteration.
+fn paths_at_default(bencher: divan::Bencher, with_moment_arms: bool) {
     let m = nineteen_muscles();
     let solver = ConstraintSolver::new(&m).unwrap();
     let mut frames = Frames::new(&m);
@@ -39,23 +39,19 @@ fn lengths_19_muscles(bencher: divan::Bencher) {
     let q = solver.default_pose.clone();
     bencher.bench_local(|| {
         frames.update(&m, divan::black_box(&q));
-        paths.update(&m, &frames, false);
-        divan::black_box(paths.lengths[0])
+        paths.update(&m, &frames, with_moment_arms);
+        divan::black_box(paths.lengths[0] + paths.moment_arms[0])
     });
 }
 
 #[divan::bench]
+fn lengths_19_muscles(bencher: divan::Bencher) {
+    paths_at_default(bencher, false);
+}
+
+#[divan::bench]
 fn lengths_and_moment_arms_19_muscles(bencher: divan::Bencher) {
-    let m = nineteen_muscles();
-    let solver = ConstraintSolver::new(&m).unwrap();
-    let mut frames = Frames::new(&m);
-    let mut paths = MusclePaths::new(&m);
-    let q = solver.default_pose.clone();
-    bencher.bench_local(|| {
-        frames.update(&m, divan::black_box(&q));
-        paths.update(&m, &frames, true);
-        divan::black_box(paths.moment_arms[0])
-    });
+    paths_at_default(bencher, true);
 }
 
 #[divan::bench]

@@ -159,6 +159,42 @@ pub fn evaluate(
     (walk.length, flags)
 }
 
+/// A wrap over a single-frame obstacle, in the obstacle frame.
+enum Wrapped {
+    Cylinder(cylinder::CylinderWrap),
+    Sphere(sphere::SphereWrap),
+    Stub(stub::StubWrap),
+}
+
+impl Wrapped {
+    /// (first contact, last contact, direction leaving P, direction arriving at S, length).
+    fn contact(&self) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>, f64) {
+        match self {
+            Wrapped::Cylinder(w) => (w.q, w.t, w.e_p, w.e_s, w.length),
+            Wrapped::Sphere(w) => (w.q, w.t, w.e_p, w.e_s, w.length),
+            Wrapped::Stub(w) => (w.first_contact, w.last_contact, w.e_p, w.e_s, w.length),
+        }
+    }
+
+    /// Samples of the path on the surface, first to last contact.
+    fn surface_points(&self) -> Vec<Vector3<f64>> {
+        match self {
+            Wrapped::Cylinder(w) => w.arc_points(samples(w.delta())).collect(),
+            Wrapped::Sphere(w) => w.arc_points(samples(w.delta())).collect(),
+            Wrapped::Stub(w) => w
+                .pieces
+                .iter()
+                .flat_map(|piece| match piece {
+                    stub::Piece::Cylinder(c) => {
+                        c.arc_points(samples(c.delta())).collect::<Vec<_>>()
+                    }
+                    stub::Piece::Cap(c) => c.arc_points(samples(c.delta())).collect(),
+                })
+                .collect(),
+        }
+    }
+}
+
 /// The segment p → s (bodies `pb`, `sb`) over `obstacle`.
 fn wrap_segment(
     walk: &mut Walk,
@@ -169,7 +205,43 @@ fn wrap_segment(
     sb: BodyIndex,
     s: &Vector3<f64>,
 ) -> PathFlags {
-    let straight = |walk: &mut Walk| {
+    let frame = match obstacle {
+        Obstacle::DoubleCylinder { u, v } => {
+            return double_cylinder::walk(walk, frames, u, v, pb, p, sb, s);
+        }
+        Obstacle::Cylinder(c) => &c.frame,
+        Obstacle::Sphere { frame, .. } | Obstacle::Stub { frame, .. } => frame,
+    };
+    let o = Placement::new(frames, frame);
+    let (lp, ls) = (o.to_local(p), o.to_local(s));
+    // An end point inside the obstacle leaves it inactive (flagged): no tangent exists.
+    let inside = |x: &Vector3<f64>| match obstacle {
+        Obstacle::Cylinder(c) => x.xy().norm() < c.radius,
+        Obstacle::Sphere { radius, .. } => x.norm() < *radius,
+        Obstacle::Stub { radius, .. } => {
+            if x.z > 0.0 {
+                x.norm() < *radius
+            } else {
+                x.xy().norm() < *radius
+            }
+        }
+        Obstacle::DoubleCylinder { .. } => unreachable!("handled above"),
+    };
+    let wrapped = if inside(&lp) || inside(&ls) {
+        None
+    } else {
+        match obstacle {
+            Obstacle::Cylinder(c) => {
+                cylinder::wrap(&lp, &ls, c.radius, c.sense).map(Wrapped::Cylinder)
+            }
+            Obstacle::Sphere { radius, .. } => sphere::wrap(&lp, &ls, *radius).map(Wrapped::Sphere),
+            Obstacle::Stub { radius, sense, .. } => {
+                stub::wrap(&lp, &ls, *radius, *sense).map(Wrapped::Stub)
+            }
+            Obstacle::DoubleCylinder { .. } => unreachable!("handled above"),
+        }
+    };
+    let Some(w) = wrapped else {
         let d = s - p;
         let n = d.norm();
         walk.segment(
@@ -179,143 +251,27 @@ fn wrap_segment(
             s,
             &if n > 0.0 { d / n } else { Vector3::zeros() },
         );
-    };
-    let outside = |local: &Vector3<f64>, r: f64, planar: bool| {
-        let d = if planar {
-            local.xy().norm()
-        } else {
-            local.norm()
+        return PathFlags {
+            inside_obstacle: inside(&lp) || inside(&ls),
+            in_contact: false,
         };
-        d >= r
     };
-    match obstacle {
-        Obstacle::Cylinder(c) => {
-            let o = Placement::new(frames, &c.frame);
-            let (lp, ls) = (o.to_local(p), o.to_local(s));
-            if !outside(&lp, c.radius, true) || !outside(&ls, c.radius, true) {
-                straight(walk);
-                return PathFlags {
-                    inside_obstacle: true,
-                    in_contact: false,
-                };
-            }
-            match cylinder::wrap(&lp, &ls, c.radius, c.sense) {
-                Some(w) => {
-                    let (q, t) = (o.to_ground(&w.q), o.to_ground(&w.t));
-                    let (ep, es) = (o.dir_to_ground(&w.e_p), o.dir_to_ground(&w.e_s));
-                    walk.segment(pb, p, o.body, &q, &ep);
-                    let on_surface = w.length - (q - p).norm() - (s - t).norm();
-                    let pts: Vec<Vector3<f64>> = if walk.wants_points() {
-                        w.arc_points(samples(w.delta()))
-                            .map(|x| o.to_ground(&x))
-                            .collect()
-                    } else {
-                        Vec::new()
-                    };
-                    walk.surface(on_surface, pts.into_iter().skip(1));
-                    walk.segment(o.body, &t, sb, s, &es);
-                    PathFlags {
-                        inside_obstacle: false,
-                        in_contact: true,
-                    }
-                }
-                None => {
-                    straight(walk);
-                    PathFlags::default()
-                }
-            }
-        }
-        Obstacle::Sphere { frame, radius } => {
-            let o = Placement::new(frames, frame);
-            let (lp, ls) = (o.to_local(p), o.to_local(s));
-            if !outside(&lp, *radius, false) || !outside(&ls, *radius, false) {
-                straight(walk);
-                return PathFlags {
-                    inside_obstacle: true,
-                    in_contact: false,
-                };
-            }
-            match sphere::wrap(&lp, &ls, *radius) {
-                Some(w) => {
-                    let (q, t) = (o.to_ground(&w.q), o.to_ground(&w.t));
-                    walk.segment(pb, p, o.body, &q, &o.dir_to_ground(&w.e_p));
-                    let on_surface = w.length - (q - p).norm() - (s - t).norm();
-                    let pts: Vec<Vector3<f64>> = if walk.wants_points() {
-                        w.arc_points(samples(w.delta()))
-                            .map(|x| o.to_ground(&x))
-                            .collect()
-                    } else {
-                        Vec::new()
-                    };
-                    walk.surface(on_surface, pts.into_iter().skip(1));
-                    walk.segment(o.body, &t, sb, s, &o.dir_to_ground(&w.e_s));
-                    PathFlags {
-                        inside_obstacle: false,
-                        in_contact: true,
-                    }
-                }
-                None => {
-                    straight(walk);
-                    PathFlags::default()
-                }
-            }
-        }
-        Obstacle::Stub {
-            frame,
-            radius,
-            sense,
-            ..
-        } => {
-            let o = Placement::new(frames, frame);
-            let (lp, ls) = (o.to_local(p), o.to_local(s));
-            let inside = |x: &Vector3<f64>| {
-                if x.z > 0.0 {
-                    x.norm() < *radius
-                } else {
-                    x.xy().norm() < *radius
-                }
-            };
-            if inside(&lp) || inside(&ls) {
-                straight(walk);
-                return PathFlags {
-                    inside_obstacle: true,
-                    in_contact: false,
-                };
-            }
-            match stub::wrap(&lp, &ls, *radius, *sense) {
-                Some(w) => {
-                    let (q, t) = (o.to_ground(&w.first_contact), o.to_ground(&w.last_contact));
-                    walk.segment(pb, p, o.body, &q, &o.dir_to_ground(&w.e_p));
-                    let on_surface = w.length - (q - p).norm() - (s - t).norm();
-                    let mut pts = Vec::new();
-                    if walk.wants_points() {
-                        for piece in &w.pieces {
-                            match piece {
-                                stub::Piece::Cylinder(c) => pts.extend(
-                                    c.arc_points(samples(c.delta())).map(|x| o.to_ground(&x)),
-                                ),
-                                stub::Piece::Cap(c) => pts.extend(
-                                    c.arc_points(samples(c.delta())).map(|x| o.to_ground(&x)),
-                                ),
-                            }
-                        }
-                    }
-                    walk.surface(on_surface, pts.into_iter().skip(1));
-                    walk.segment(o.body, &t, sb, s, &o.dir_to_ground(&w.e_s));
-                    PathFlags {
-                        inside_obstacle: false,
-                        in_contact: true,
-                    }
-                }
-                None => {
-                    straight(walk);
-                    PathFlags::default()
-                }
-            }
-        }
-        Obstacle::DoubleCylinder { u, v } => {
-            double_cylinder::walk(walk, frames, u, v, pb, p, sb, s)
-        }
+    let (q, t, e_p, e_s, length) = w.contact();
+    let (q, t) = (o.to_ground(&q), o.to_ground(&t));
+    walk.segment(pb, p, o.body, &q, &o.dir_to_ground(&e_p));
+    let points: Vec<Vector3<f64>> = if walk.wants_points() {
+        w.surface_points().iter().map(|x| o.to_ground(x)).collect()
+    } else {
+        Vec::new()
+    };
+    walk.surface(
+        length - (q - p).norm() - (s - t).norm(),
+        points.into_iter().skip(1),
+    );
+    walk.segment(o.body, &t, sb, s, &o.dir_to_ground(&e_s));
+    PathFlags {
+        inside_obstacle: false,
+        in_contact: true,
     }
 }
 
