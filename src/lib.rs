@@ -6,6 +6,7 @@
 pub mod diagnostic;
 pub mod export;
 pub mod format;
+pub mod import;
 pub mod inspect;
 pub mod kinematics;
 pub mod load;

@@ -1,5 +1,6 @@
 //! Subcommands. Exit codes: 0 success, 1 the input is invalid or the job failed, 2 usage or I/O.
 
+mod import;
 mod inspect;
 mod schema;
 mod validate;
@@ -23,6 +24,8 @@ enum Command {
     Schema(schema::Args),
     /// Muscle lengths and moment arms per pose.
     Inspect(inspect::Args),
+    /// Read an OpenSim .osim model into the model-tool format (every part it cannot express is a warning).
+    Import(import::Args),
 }
 
 /// Output format of commands that print results.
@@ -37,6 +40,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Validate(a) => validate::run(a),
         Command::Schema(a) => schema::run(a),
         Command::Inspect(a) => inspect::run(a),
+        Command::Import(a) => import::run(a),
     }
 }
 

@@ -8,15 +8,19 @@ use super::document::*;
 use super::spanned::Spanned;
 use std::fmt::Write;
 
-/// The shortest text that parses back to exactly `x`: plain decimals for ordinary magnitudes,
-/// exponent form for very small or large ones (`1e-12`, not twelve zeros).
+/// The shortest text that parses back to exactly `x`: plain decimals, or the exponent form for
+/// magnitudes below 1e-3 or from 1e7 up when that is shorter (`1e-12`, not twelve zeros;
+/// `3.9760000000000006e-5`, not `0.0000397…`; but `330000`, not `3.3e5`).
 pub fn format_number(x: f64) -> String {
+    let plain = format!("{x}");
     let a = x.abs();
-    if a == 0.0 || (1e-5..1e16).contains(&a) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
+    if a != 0.0 && !(1e-3..1e7).contains(&a) {
+        let exponent = format!("{x:e}");
+        if exponent.len() < plain.len() {
+            return exponent;
+        }
     }
+    plain
 }
 
 fn escape(s: &str) -> String {
@@ -428,5 +432,13 @@ mod tests {
         assert_eq!(format_number(0.30000000000000004), "0.30000000000000004");
         assert_eq!(format_number(1e-12), "1e-12");
         assert_eq!(format_number(206.0), "206");
+        assert_eq!(
+            format_number(3.9760000000000006e-5),
+            "3.9760000000000006e-5"
+        );
+        assert_eq!(format_number(0.0001), "1e-4");
+        assert_eq!(format_number(330000.0), "330000");
+        assert_eq!(format_number(0.0048), "0.0048");
+        assert_eq!(format_number(0.2343), "0.2343");
     }
 }

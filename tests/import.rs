@@ -1,0 +1,207 @@
+//! `import`: an OpenSim model into the model-tool format. DAS3's girdle muscles keep their
+//! attachment points to the last digit; unsupported parts are listed, never dropped silently.
+
+mod common;
+
+use model_tool::diagnostic::{Severity, SourceFile};
+use model_tool::format::document::PathElement;
+use model_tool::format::xml;
+use model_tool::import::osim::{ImportOptions, import_osim};
+
+const DAS3: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/models/sources/das4_v4.osim");
+
+/// A muscle's fixed path points: (body, location) in order.
+type Points = Vec<(String, [f64; 3])>;
+
+fn das3_points() -> Vec<(String, Points)> {
+    // Read the attachment points straight from the .osim, independently of the importer.
+    let text = std::fs::read_to_string(DAS3).unwrap();
+    let mut d = model_tool::diagnostic::Diagnostics::default();
+    let root = xml::parse(&text, &mut d).unwrap();
+    let model = root.children.iter().find(|c| c.name == "Model").unwrap();
+    let forces = model
+        .children
+        .iter()
+        .find(|c| c.name == "ForceSet")
+        .unwrap();
+    let objects = forces
+        .children
+        .iter()
+        .find(|c| c.name == "objects")
+        .unwrap();
+    let mut out = Vec::new();
+    for m in &objects.children {
+        let name = m.attribute("name").unwrap().value.clone();
+        let girdle = [
+            "trap_",
+            "serr_ant",
+            "lev_scap",
+            "rhomboid",
+            "pect_min",
+            "pect_maj",
+            "lat_dorsi",
+        ];
+        if !girdle.iter().any(|g| name.starts_with(g)) {
+            continue;
+        }
+        let path = m
+            .children
+            .iter()
+            .find(|c| c.name == "GeometryPath")
+            .unwrap();
+        let set = path
+            .children
+            .iter()
+            .find(|c| c.name == "PathPointSet")
+            .unwrap();
+        let objects = set.children.iter().find(|c| c.name == "objects").unwrap();
+        let points = objects
+            .children
+            .iter()
+            .filter(|p| p.name == "PathPoint")
+            .map(|p| {
+                let frame = p
+                    .children
+                    .iter()
+                    .find(|c| c.name == "socket_parent_frame")
+                    .unwrap()
+                    .text
+                    .trim()
+                    .rsplit('/')
+                    .next()
+                    .unwrap()
+                    .to_string();
+                let loc: Vec<f64> = p
+                    .children
+                    .iter()
+                    .find(|c| c.name == "location")
+                    .unwrap()
+                    .text
+                    .split_ascii_whitespace()
+                    .map(|t| t.parse().unwrap())
+                    .collect();
+                (frame, [loc[0], loc[1], loc[2]])
+            })
+            .collect();
+        out.push((name, points));
+    }
+    out
+}
+
+#[test]
+fn das3_girdle_attachments_are_kept_to_the_last_digit() {
+    let text = std::fs::read_to_string(DAS3).unwrap();
+    let imported = import_osim(
+        &text,
+        &ImportOptions {
+            ground: Some("thorax".into()),
+        },
+    )
+    .unwrap();
+    let muscles = &imported.document.muscles.as_ref().unwrap().muscles;
+    let expected = das3_points();
+    assert!(expected.len() >= 45, "{} girdle elements", expected.len());
+    for (name, points) in &expected {
+        let m = muscles
+            .iter()
+            .find(|m| *m.name == *name)
+            .unwrap_or_else(|| panic!("{name} not imported"));
+        let got: Points = m
+            .path
+            .iter()
+            .filter_map(|e| match e {
+                PathElement::Origin(p) | PathElement::ViaPoint(p) | PathElement::Insertion(p) => {
+                    Some((p.body.value.clone(), p.location.value))
+                }
+                _ => None,
+            })
+            .collect();
+        assert_eq!(&got, points, "{name}");
+    }
+    // The collapsed joints: three rotations each, DAS3's centres and axes in order.
+    let joints = &imported.document.joints;
+    let sc = joints.iter().find(|j| *j.child == "clavicle_r").unwrap();
+    assert_eq!(*sc.parent, "thorax");
+    assert_eq!(sc.location_in_parent.value, [0.0014, -0.0152, 0.0028]);
+    let names: Vec<&str> = sc
+        .rotations
+        .iter()
+        .map(|r| r.coordinate.value.as_str())
+        .collect();
+    assert_eq!(names, ["SC_y", "SC_z", "SC_x"]);
+    let gh = joints.iter().find(|j| *j.child == "humerus_r").unwrap();
+    let axes: Vec<[f64; 3]> = gh.rotations.iter().map(|r| r.axis.value).collect();
+    assert_eq!(axes, [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]);
+    // The written model reads back (its hand segments' inertias are DAS3's, which are invalid:
+    // listed as warnings by the import, errors by validate).
+    let written = model_tool::format::write_document(&imported.document);
+    let loaded = model_tool::load_model_text("das3.xml", written);
+    let errors: Vec<String> = loaded
+        .located()
+        .iter()
+        .filter(|l| l.severity == Severity::Error)
+        .map(|l| l.message.clone())
+        .collect();
+    assert!(
+        errors
+            .iter()
+            .all(|e| e.contains("inertia is not positive definite")),
+        "{errors:?}"
+    );
+    assert_eq!(errors.len(), 18, "the 18 hand segments");
+}
+
+#[test]
+fn unsupported_parts_are_listed() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/osim/unsupported.osim");
+    let text = std::fs::read_to_string(path).unwrap();
+    let imported = import_osim(&text, &ImportOptions::default()).unwrap();
+    let source = SourceFile::new("tests/osim/unsupported.osim", text);
+    let lines: Vec<String> = imported
+        .diagnostics
+        .into_sorted()
+        .iter()
+        .map(|d| source.locate(d).to_string())
+        .collect();
+    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+        insta::assert_snapshot!("import_unsupported_warnings", lines.join("\n"));
+    });
+    // What is supported came through and validates.
+    let written = model_tool::format::write_document(&imported.document);
+    let m = common::model(&written);
+    assert_eq!(m.muscles.len(), 1);
+    assert_eq!(
+        m.coordinates.len(),
+        1,
+        "the translation coordinate is not imported"
+    );
+    assert!(matches!(
+        m.muscles[0].path.obstacle,
+        Some((0, model_tool::model::Obstacle::Cylinder(_)))
+    ));
+}
+
+#[test]
+fn not_an_osim_file_is_an_error() {
+    let err = import_osim(
+        "<Model name=\"x\" format=\"1\"/>",
+        &ImportOptions::default(),
+    )
+    .unwrap_err();
+    assert!(err.items[0].message.contains("<OpenSimDocument>"));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_model-tool"))
+        .args([
+            "import",
+            "models/examples/arm_cylinder.xml",
+            "-o",
+            "/dev/null/x.xml",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("an OpenSim model file has <OpenSimDocument>")
+    );
+}
