@@ -2,8 +2,9 @@
 //! of a 19-muscle model ≤ 5 µs; constraint solve ≤ 2 µs). OpenSim 4.6 on this machine: 85–101 µs
 //! for 19 lengths, 3.7–4.1 ms for the 171 moment arms (shared/reference/opensim/NOTES.md §5).
 //!
-//! Until the default model exists the 19-muscle model is the test fixture's four muscles (one per
-//! obstacle type: cylinder, sphere via a via point, double cylinder, stub) repeated to 19.
+//! Two 19-muscle models: the default shoulder model (straight lines, single and double
+//! cylinders), and the test fixture's four muscles (cylinder, sphere after a via point, double
+//! cylinder, stub) repeated to 19.
 
 use model_tool::kinematics::{ConstraintSolver, Frames};
 use model_tool::model::Model;
@@ -11,6 +12,17 @@ use model_tool::path::MusclePaths;
 
 fn main() {
     divan::main();
+}
+
+fn default_model() -> Model {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/shoulder_girdle.xml"
+    ))
+    .unwrap();
+    model_tool::load_model_text("shoulder_girdle.xml", text)
+        .model
+        .expect("the default model is valid")
 }
 
 fn nineteen_muscles() -> Model {
@@ -31,8 +43,7 @@ fn nineteen_muscles() -> Model {
 }
 
 /// Forward kinematics and every path at the solved default pose, per iteration.
-fn paths_at_default(bencher: divan::Bencher, with_moment_arms: bool) {
-    let m = nineteen_muscles();
+fn paths_at_default(bencher: divan::Bencher, m: Model, with_moment_arms: bool) {
     let solver = ConstraintSolver::new(&m).unwrap();
     let mut frames = Frames::new(&m);
     let mut paths = MusclePaths::new(&m);
@@ -45,18 +56,28 @@ fn paths_at_default(bencher: divan::Bencher, with_moment_arms: bool) {
 }
 
 #[divan::bench]
-fn lengths_19_muscles(bencher: divan::Bencher) {
-    paths_at_default(bencher, false);
+fn lengths_default_model(bencher: divan::Bencher) {
+    paths_at_default(bencher, default_model(), false);
 }
 
 #[divan::bench]
-fn lengths_and_moment_arms_19_muscles(bencher: divan::Bencher) {
-    paths_at_default(bencher, true);
+fn lengths_and_moment_arms_default_model(bencher: divan::Bencher) {
+    paths_at_default(bencher, default_model(), true);
+}
+
+#[divan::bench]
+fn lengths_19_fixture_muscles(bencher: divan::Bencher) {
+    paths_at_default(bencher, nineteen_muscles(), false);
+}
+
+#[divan::bench]
+fn lengths_and_moment_arms_19_fixture_muscles(bencher: divan::Bencher) {
+    paths_at_default(bencher, nineteen_muscles(), true);
 }
 
 #[divan::bench]
 fn constraint_solve(bencher: divan::Bencher) {
-    let m = nineteen_muscles();
+    let m = default_model();
     let solver = ConstraintSolver::new(&m).unwrap();
     let mut frames = Frames::new(&m);
     // A pose away from the default, solved from the default's dependent values each time.

@@ -1,3 +1,4 @@
 //! Reading other tools' model files into the model-tool format.
 
 pub mod osim;
+pub mod shoulder;

@@ -743,7 +743,7 @@ fn count_visual(el: &Element, n: &mut usize) {
 /// With the model compiled at its default pose: moves each obstacle to the path segment that
 /// passes nearest it, and gives each cylinder the wrap sense that puts the path on the side its
 /// OpenSim quadrant names (or, for `all`, the side the straight line passes).
-fn settle_obstacles(doc: &mut Document, quadrants: &Quadrants, diags: &mut Diagnostics) {
+pub(crate) fn settle_obstacles(doc: &mut Document, quadrants: &Quadrants, diags: &mut Diagnostics) {
     use crate::kinematics::Frames;
     // Kinematics only: inertial properties do not matter here, so invalid ones (DAS3's hand
     // segments have negative moments) are replaced in a copy to let it compile.
@@ -828,44 +828,49 @@ fn settle_obstacles(doc: &mut Document, quadrants: &Quadrants, diags: &mut Diagn
         }
         muscle.path.insert(insert, element);
         if let Some(PathElement::Cylinder(c)) = muscle.path.get_mut(insert) {
-            let (p, s) = (local[k], local[k + 1]);
-            let d = (s - p).xy();
             let quadrant = quadrants
                 .iter()
                 .find(|(n, _)| *n == *muscle.name)
                 .map_or("all", |(_, q)| q.as_str());
             let side = match quadrant {
-                "+x" => nalgebra::Vector2::new(1.0, 0.0),
-                "-x" => nalgebra::Vector2::new(-1.0, 0.0),
-                "+y" => nalgebra::Vector2::new(0.0, 1.0),
-                "-y" => nalgebra::Vector2::new(0.0, -1.0),
-                _ => {
-                    // The side of the axis the straight line passes.
-                    let dd = d.norm_squared();
-                    let t = if dd > 0.0 {
-                        (-p.xy().dot(&d) / dd).clamp(0.0, 1.0)
-                    } else {
-                        0.0
-                    };
-                    let near = p.xy() + t * d;
-                    if near.norm() > 0.0 {
-                        near.normalize()
-                    } else {
-                        nalgebra::Vector2::new(0.0, 1.0)
-                    }
-                }
+                "+x" => Some(nalgebra::Vector2::new(1.0, 0.0)),
+                "-x" => Some(nalgebra::Vector2::new(-1.0, 0.0)),
+                "+y" => Some(nalgebra::Vector2::new(0.0, 1.0)),
+                "-y" => Some(nalgebra::Vector2::new(0.0, -1.0)),
+                _ => None,
             };
-            // Passing the axis on `side` while travelling along d is counter-clockwise about z
-            // (right) when side × d > 0, as r × v for a turn about the origin.
-            let cross = side.x * d.y - side.y * d.x;
-            c.wrap = Spanned::new(
-                if cross > 0.0 {
-                    WrapSense::Right
-                } else {
-                    WrapSense::Left
-                },
-                c.wrap.span,
-            );
+            c.wrap = Spanned::new(sense_toward(&local[k], &local[k + 1], side), c.wrap.span);
         }
+    }
+}
+
+/// The wrap sense that takes a path from `p` to `s` (cylinder frame) round the cylinder's axis
+/// on `side` (a direction in the cross-section), or on the side the straight line passes.
+pub fn sense_toward(
+    p: &nalgebra::Vector3<f64>,
+    s: &nalgebra::Vector3<f64>,
+    side: Option<nalgebra::Vector2<f64>>,
+) -> WrapSense {
+    let d = (s - p).xy();
+    let side = side.unwrap_or_else(|| {
+        let dd = d.norm_squared();
+        let t = if dd > 0.0 {
+            (-p.xy().dot(&d) / dd).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let near = p.xy() + t * d;
+        if near.norm() > 0.0 {
+            near.normalize()
+        } else {
+            nalgebra::Vector2::new(0.0, 1.0)
+        }
+    });
+    // Passing the axis on `side` while travelling along d is counter-clockwise about z (right)
+    // when side × d > 0, as r × v for a turn about the origin.
+    if side.x * d.y - side.y * d.x > 0.0 {
+        WrapSense::Right
+    } else {
+        WrapSense::Left
     }
 }
