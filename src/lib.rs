@@ -11,6 +11,7 @@ pub mod inspect;
 pub mod kinematics;
 pub mod load;
 pub mod model;
+pub mod muscle;
 pub mod output;
 pub mod path;
 

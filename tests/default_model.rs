@@ -111,7 +111,7 @@ fn the_dependent_pair_is_the_best_conditioned() {
 
 #[test]
 fn lengths_at_the_default_pose_agree_in_scale_with_the_thesis() {
-    let text = std::fs::read_to_string(root("tests/data/thesis_mtl_initial.csv")).unwrap();
+    let text = std::fs::read_to_string(root("tests/data/thesis/mtl_compliant_tendon.csv")).unwrap();
     let mut thesis: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
         let f: Vec<&str> = line.split(',').collect();

@@ -1,0 +1,249 @@
+//! Fibre–tendon equilibrium of a Hill-type musculotendon unit at rest (no fibre velocity):
+//! the fibre length at which the tendon force equals the fibre force along the tendon,
+//!   f_T(ε)·Fom = (a·f_L(l̃) + f_P(l̃))·Fom·cos α,
+//! with the constant-thickness pennation model (l_f sin α = Lom sin α₀) and the tendon length
+//! L_mt − l_f cos α = Lst (1 + ε).
+//!
+//! The residual falls monotonically with the fibre length wherever the tendon is stiffer than the
+//! fibre (true for every bundle here by a factor above 20), so the root is unique; it is found by
+//! Newton's method kept inside a bracket that is halved whenever a step would leave it.
+
+use super::curves::Curves;
+
+/// What the solve needs of one musculotendon unit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Unit {
+    /// Lom, m.
+    pub optimal_fiber_length: f64,
+    /// Lst, m.
+    pub tendon_slack_length: f64,
+    /// Fom, N.
+    pub max_isometric_force: f64,
+    /// α₀, rad.
+    pub pennation_angle: f64,
+    pub curves: Curves,
+    /// A rigid tendon stays at its slack length.
+    pub rigid_tendon: bool,
+}
+
+/// The equilibrium state. Forces are along the tendon, N; `active + passive = force`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    /// m.
+    pub fiber_length: f64,
+    /// l_f / Lom.
+    pub normalized_fiber_length: f64,
+    /// rad.
+    pub pennation_angle: f64,
+    /// m.
+    pub tendon_length: f64,
+    pub tendon_strain: f64,
+    pub active_force: f64,
+    pub passive_force: f64,
+    /// The tendon force, N.
+    pub force: f64,
+    /// The unit is shorter than its slack tendon: it carries no force (the fibre buckles).
+    pub slack: bool,
+    /// Newton iterations used.
+    pub iterations: u32,
+}
+
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EquilibriumError {
+    #[error(
+        "fibre–tendon equilibrium did not converge in {iterations} iterations (musculotendon length {length} m, residual {residual:.3e} Fom)"
+    )]
+    NotConverged {
+        length: f64,
+        iterations: u32,
+        residual: f64,
+    },
+    #[error("musculotendon length {0} m is not a finite positive number")]
+    BadLength(f64),
+}
+
+const TOLERANCE: f64 = 1e-12;
+const MAX_ITERATIONS: u32 = 100;
+
+impl Unit {
+    fn thickness(&self) -> f64 {
+        self.optimal_fiber_length * self.pennation_angle.sin()
+    }
+
+    /// The state with the fibre at normalised length `l` (given a tendon strain from the
+    /// geometry), and the residual f_T − fibre force (Fom units) with its derivative in l.
+    fn evaluate(&self, mtl: f64, l: f64, activation: f64) -> (State, f64, f64) {
+        let lom = self.optimal_fiber_length;
+        let h = self.thickness();
+        let fiber = l * lom;
+        let proj = (fiber * fiber - h * h).max(0.0).sqrt();
+        let cos = if fiber > 0.0 { proj / fiber } else { 0.0 };
+        let tendon_length = mtl - proj;
+        let strain = tendon_length / self.tendon_slack_length - 1.0;
+        let (ft, dft) = self.curves.tendon(strain);
+        let (fl, dfl) = self.curves.active(l);
+        let (fp, dfp) = self.curves.passive(l);
+        let along = activation * fl + fp;
+        // d(proj)/dl = l·Lom²/proj; d(cos)/dl = h²/(l² Lom proj)·… written via proj and fiber.
+        let dproj = if proj > 0.0 {
+            l * lom * lom / proj
+        } else {
+            f64::INFINITY
+        };
+        let dcos = if proj > 0.0 {
+            h * h / (fiber * fiber * proj) * lom
+        } else {
+            0.0
+        };
+        let residual = ft - along * cos;
+        let slope = -dft * dproj / self.tendon_slack_length
+            - ((activation * dfl + dfp) * cos + along * dcos);
+        let fom = self.max_isometric_force;
+        let state = State {
+            fiber_length: fiber,
+            normalized_fiber_length: l,
+            pennation_angle: cos.clamp(-1.0, 1.0).acos(),
+            tendon_length,
+            tendon_strain: strain,
+            active_force: activation * fl * cos * fom,
+            passive_force: fp * cos * fom,
+            force: ft * fom,
+            slack: false,
+            iterations: 0,
+        };
+        (state, residual, slope)
+    }
+
+    /// The slack state: no force, the fibre taking what the slack tendon leaves.
+    fn slack(&self, mtl: f64) -> State {
+        let fiber = (mtl - self.tendon_slack_length).max(0.0);
+        State {
+            fiber_length: fiber,
+            normalized_fiber_length: fiber / self.optimal_fiber_length,
+            pennation_angle: self.pennation_angle,
+            tendon_length: mtl.min(self.tendon_slack_length),
+            tendon_strain: 0.0,
+            active_force: 0.0,
+            passive_force: 0.0,
+            force: 0.0,
+            slack: true,
+            iterations: 0,
+        }
+    }
+
+    /// The equilibrium at musculotendon length `mtl` (m) and activation `a` ∈ [0, 1].
+    pub fn equilibrium(&self, mtl: f64, activation: f64) -> Result<State, EquilibriumError> {
+        if !(mtl.is_finite() && mtl > 0.0) {
+            return Err(EquilibriumError::BadLength(mtl));
+        }
+        let lom = self.optimal_fiber_length;
+        let h = self.thickness();
+        let lst = self.tendon_slack_length;
+        if mtl <= lst {
+            return Ok(self.slack(mtl));
+        }
+        // The fibre length where the tendon is exactly slack: the longest the fibre can be.
+        let hi = ((mtl - lst).powi(2) + h * h).sqrt() / lom;
+        if self.rigid_tendon {
+            let (mut state, _, _) = self.evaluate(mtl, hi, activation);
+            state.tendon_length = lst;
+            state.tendon_strain = 0.0;
+            state.force = state.active_force + state.passive_force;
+            return Ok(state);
+        }
+        // r(lo) > 0 (the fibre is perpendicular, the tendon takes the whole length), r(hi) ≤ 0.
+        let mut lo = h / lom;
+        let mut hi = hi;
+        // Start where a stiff tendon would put it: just short of slack.
+        let mut l =
+            hi - (self.curves.tendon_strain(activation + 0.01) * lst / lom).min(0.5 * (hi - lo));
+        let mut residual = f64::INFINITY;
+        for iteration in 1..=MAX_ITERATIONS {
+            let (mut state, r, slope) = self.evaluate(mtl, l, activation);
+            residual = r;
+            if r.abs() <= TOLERANCE {
+                state.iterations = iteration;
+                return Ok(state);
+            }
+            if r > 0.0 {
+                lo = l;
+            } else {
+                hi = l;
+            }
+            let newton = l - r / slope;
+            l = if slope < 0.0 && newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if hi - lo <= 1e-15 * hi {
+                let (mut state, _, _) = self.evaluate(mtl, l, activation);
+                state.iterations = iteration;
+                return Ok(state);
+            }
+        }
+        Err(EquilibriumError::NotConverged {
+            length: mtl,
+            iterations: MAX_ITERATIONS,
+            residual,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::format::document::CurveSet;
+
+    fn unit(set: CurveSet, pennation: f64) -> Unit {
+        Unit {
+            optimal_fiber_length: 0.12,
+            tendon_slack_length: 0.25,
+            max_isometric_force: 1000.0,
+            pennation_angle: pennation,
+            curves: Curves {
+                set,
+                tendon_strain_at_fom: 0.0335,
+            },
+            rigid_tendon: false,
+        }
+    }
+
+    #[test]
+    fn tendon_and_fibre_forces_balance() {
+        for set in [CurveSet::Thesis, CurveSet::Thelen2003] {
+            for pennation in [0.0, 0.3] {
+                let u = unit(set, pennation);
+                for mtl in [0.30, 0.34, 0.37, 0.40, 0.45] {
+                    for a in [0.0, 0.5, 1.0] {
+                        let s = u.equilibrium(mtl, a).unwrap();
+                        assert!(
+                            (s.active_force + s.passive_force - s.force).abs() < 1e-8,
+                            "{set:?} {mtl} {a}: {s:?}"
+                        );
+                        let h = 0.12 * pennation.sin();
+                        assert!((s.fiber_length * s.pennation_angle.sin() - h).abs() < 1e-12);
+                        let along = s.fiber_length * s.pennation_angle.cos();
+                        assert!((along + s.tendon_length - mtl).abs() < 1e-12);
+                        assert!(s.iterations < 20, "{} iterations", s.iterations);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_slack_unit_carries_nothing_and_a_rigid_tendon_keeps_its_length() {
+        let u = unit(CurveSet::Thesis, 0.0);
+        let s = u.equilibrium(0.2, 1.0).unwrap();
+        assert!(s.slack && s.force == 0.0);
+        let rigid = Unit {
+            rigid_tendon: true,
+            ..u
+        };
+        let s = rigid.equilibrium(0.37, 1.0).unwrap();
+        assert!((s.fiber_length - 0.12).abs() < 1e-15 && s.tendon_length == 0.25);
+        assert!((s.force - 1000.0 * (0.9924 + 0.01)).abs() < 1e-9);
+        assert!(u.equilibrium(f64::NAN, 1.0).is_err());
+    }
+}
