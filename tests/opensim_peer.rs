@@ -306,3 +306,69 @@ fn spheres_match_opensim_scholz_paths() {
         assert!(ma <= 1e-8, "moment arms differ by {ma:.3e}");
     }
 }
+
+#[test]
+fn thelen_equilibrium_matches_opensim() {
+    let Some(py) = python() else { return };
+    // A straight Thelen muscle on the pin-joint arm, several lengths, full activation.
+    let m = common::model(
+        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/models/examples/arm_cylinder.xml"))
+            .unwrap()
+            .replace("      <Cylinder body=\"ground\" location=\"0 0 0\" radius=\"0.05\" length=\"0.3\" wrap=\"left\"/>\n", ""),
+    );
+    let dir = std::env::temp_dir().join(format!(
+        "model-tool-peer-{}-equilibrium",
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    let osim = dir.join("model.osim");
+    std::fs::write(&osim, to_osim(&m).unwrap()).unwrap();
+    let poses: Vec<f64> = (0..12).map(|k| -1.2 + 0.2 * k as f64).collect();
+    let csv: String = std::iter::once("q".to_string())
+        .chain(poses.iter().map(|q| format!("{q:?}")))
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n";
+    let poses_file = dir.join("poses.csv");
+    std::fs::write(&poses_file, csv).unwrap();
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/opensim/measure.py");
+    let out = Command::new(&py)
+        .arg(script)
+        .args(["--equilibrium", "1.0"])
+        .arg(&osim)
+        .arg(&poses_file)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+    let unit = model_tool::muscle::Unit::of(&m.muscles[0]);
+    let mut worst: f64 = 0.0;
+    let mut compared = 0;
+    for line in String::from_utf8(out.stdout).unwrap().lines().skip(1) {
+        let f: Vec<f64> = line
+            .split(',')
+            .skip(2)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let (length, fiber, force) = (f[0], f[1], f[2]);
+        let state = unit.equilibrium(length, 1.0).unwrap();
+        if state.slack {
+            continue;
+        }
+        compared += 1;
+        for (ours, theirs) in [(state.fiber_length, fiber), (state.force, force)] {
+            let rel = (ours - theirs).abs() / theirs.abs().max(1e-9);
+            worst = worst.max(rel);
+            assert!(
+                rel <= 1e-6,
+                "at length {length}: ours {ours}, OpenSim {theirs}"
+            );
+        }
+    }
+    println!("Thelen equilibrium at {compared} lengths: worst relative difference {worst:.2e}");
+    assert!(compared >= 8);
+}

@@ -2,6 +2,7 @@
 """OpenSim 4.6 as peer for model-tool's tests: muscle lengths and moment arms at given poses.
 
 usage: measure.py MODEL.osim POSES.csv [HINTS.csv] > OUT.csv
+       measure.py --equilibrium A MODEL.osim POSES.csv > OUT.csv
 
 POSES.csv: a header of coordinate names, one row per pose (rad). Coordinates are set as given
 (no assembly), the state is realized to Position, and for every muscle the path length and
@@ -33,7 +34,44 @@ def central_difference(model, state, coords, name, row, header, muscle, h=1e-6):
     return -(lengths[0] - lengths[1]) / (2 * h)
 
 
+def equilibrium(activation, model_path, poses_path, out_fd):
+    """Per pose and muscle: musculotendon length, fibre length and tendon force after
+    Muscle::computeEquilibrium at activation A (Thelen clamps it to at least 0.01)."""
+    import opensim as osim
+
+    osim.Logger.setLevelString("error")
+    model = osim.Model(model_path)
+    state = model.initSystem()
+    coords = model.getCoordinateSet()
+    muscles = model.getMuscles()
+    with open(poses_path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, rows = rows[0], rows[1:]
+    out = os.fdopen(out_fd, "w")
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(["pose", "muscle", "length", "fiber_length", "tendon_force"])
+    for k, row in enumerate(rows):
+        for name, value in zip(header, row):
+            coords.get(name).setValue(state, float(value), False)
+            coords.get(name).setSpeedValue(state, 0.0)
+        model.realizePosition(state)
+        for i in range(muscles.getSize()):
+            m = muscles.get(i)
+            m.setActivation(state, activation)
+            m.computeEquilibrium(state)
+        model.realizeDynamics(state)
+        for i in range(muscles.getSize()):
+            m = muscles.get(i)
+            w.writerow([k, m.getName(), repr(m.getLength(state)), repr(m.getFiberLength(state)), repr(m.getTendonForce(state))])
+    out.flush()
+
+
 def main():
+    if sys.argv[1] == "--equilibrium":
+        sys.stdout.flush()
+        out_fd = os.dup(1)
+        os.dup2(2, 1)
+        return equilibrium(float(sys.argv[2]), sys.argv[3], sys.argv[4], out_fd)
     model_path, poses_path = sys.argv[1], sys.argv[2]
     hints = {}
     if len(sys.argv) > 3:
