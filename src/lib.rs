@@ -4,6 +4,7 @@
 //! mechanics layers. `load` is the usual entry point.
 
 pub mod diagnostic;
+pub mod dynamics;
 pub mod export;
 pub mod format;
 pub mod import;
