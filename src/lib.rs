@@ -5,6 +5,7 @@
 
 pub mod diagnostic;
 pub mod dynamics;
+pub mod exercise;
 pub mod export;
 pub mod format;
 pub mod import;
@@ -15,5 +16,6 @@ pub mod model;
 pub mod muscle;
 pub mod output;
 pub mod path;
+pub mod report;
 
 pub use load::{LoadError, Loaded, load_model, load_model_text};

@@ -3,6 +3,7 @@
 mod import;
 mod inspect;
 mod schema;
+mod simulate;
 mod validate;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -26,6 +27,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Read an OpenSim .osim model into the model-tool format (every part it cannot express is a warning).
     Import(import::Args),
+    /// Simulate the target exercises: maximal-force postures, activations, forces.
+    Simulate(simulate::Args),
 }
 
 /// Output format of commands that print results.
@@ -41,6 +44,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Schema(a) => schema::run(a),
         Command::Inspect(a) => inspect::run(a),
         Command::Import(a) => import::run(a),
+        Command::Simulate(a) => simulate::run(a),
     }
 }
 

@@ -7,6 +7,7 @@ pub mod poses;
 pub mod read;
 pub mod spanned;
 pub mod table;
+pub mod targets;
 pub mod value;
 pub mod write;
 pub mod xml;

@@ -1,0 +1,74 @@
+use super::EXIT_USAGE;
+use model_tool::diagnostic::{Diagnostics, SourceFile};
+use model_tool::format::targets::read_targets;
+use model_tool::report::simulation::{Simulation, to_csv, to_json, to_tables};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    Table,
+    Json,
+    Csv,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The model file.
+    model: PathBuf,
+    /// The measured exercises: exercise,protocol,force_n,elevation_rad,protraction_rad[,weight].
+    targets: PathBuf,
+    /// `table`: the thesis's tables for this model; `json`: everything, for scripts; `csv`: one
+    /// row per exercise.
+    #[arg(long, value_enum, default_value = "table")]
+    format: Format,
+    /// Include gravity (the load cell is otherwise taken as tared with the arm relaxed).
+    #[arg(long)]
+    gravity: bool,
+    /// Write here (atomically) instead of standard output.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+}
+
+/// Reads a targets file for `model`, printing its diagnostics; the exit code on failure.
+pub fn targets(
+    model: &model_tool::model::Model,
+    path: &std::path::Path,
+) -> Result<Vec<model_tool::format::targets::Target>, ExitCode> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        eprintln!("{}: error: cannot read: {e}", path.display());
+        ExitCode::from(EXIT_USAGE)
+    })?;
+    let source = SourceFile::new(path.display().to_string(), text);
+    let protocols: Vec<&str> = model.protocols.iter().map(|p| p.name.as_str()).collect();
+    let mut diags = Diagnostics::default();
+    let targets = read_targets(&source, &protocols, &mut diags);
+    for d in diags.into_sorted() {
+        eprintln!("{}", source.locate(&d));
+    }
+    targets.ok_or(ExitCode::from(1))
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let (model, _, _) = match super::load(&args.model) {
+        Ok(m) => m,
+        Err(code) => return code,
+    };
+    let targets = match targets(&model, &args.targets) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    let simulation = match Simulation::run(&model, &targets, args.gravity) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{}: error: {e}", args.model.display());
+            return ExitCode::from(1);
+        }
+    };
+    let text = match args.format {
+        Format::Table => to_tables(&model, &simulation),
+        Format::Json => to_json(&model, &simulation),
+        Format::Csv => to_csv(&model, &simulation),
+    };
+    super::emit(args.output.as_deref(), &text)
+}

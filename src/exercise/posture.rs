@@ -1,0 +1,235 @@
+//! The posture of one exercise (design §4.6): the coordinates that meet the constraint, the
+//! humeral-axis direction, the humeral axial rotation, the held coordinates and the two target
+//! angles — a one-parameter family for the shoulder — and, along that family, the posture of
+//! maximal exercise force.
+//!
+//! The family is parameterised by one free coordinate (the one that leaves the best-conditioned
+//! system, found once per protocol); the other unknowns are solved by damped Newton with a
+//! central-difference Jacobian, continued along the family from the default pose.
+
+use crate::kinematics::angles::measured;
+use crate::kinematics::{ConstraintSolver, Frames};
+use crate::model::{CoordinateIndex, Model, Protocol};
+use nalgebra::{DMatrix, DVector, Rotation3, Unit, Vector3};
+
+/// Equations met to this (rad, or dimensionless for the constraint).
+pub const TOLERANCE: f64 = 1e-12;
+const MAX_ITERATIONS: usize = 60;
+const MAX_STEP: f64 = 0.2;
+const FD_STEP: f64 = 1e-7;
+
+/// One exercise's posture problem.
+pub struct Posture<'a> {
+    pub model: &'a Model,
+    pub solver: &'a ConstraintSolver,
+    pub protocol: &'a Protocol,
+    /// The solved default pose's frames (the angle measures' reference).
+    reference: &'a Frames,
+    pub elevation: f64,
+    pub protraction: f64,
+    /// The coordinate that runs along the family.
+    pub family: CoordinateIndex,
+    /// The coordinates solved from the equations.
+    pub unknowns: Vec<CoordinateIndex>,
+    /// Held coordinates with their values.
+    held: Vec<(CoordinateIndex, f64)>,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PostureError {
+    #[error(
+        "protocol '{protocol}': {equations} conditions on {unknowns} free coordinates; the posture problem needs one more free coordinate than conditions"
+    )]
+    Count {
+        protocol: String,
+        equations: usize,
+        unknowns: usize,
+    },
+    #[error(
+        "no posture meets the targets (elevation {elevation} rad, protraction {protraction} rad) within the coordinate ranges: {detail}"
+    )]
+    Unreachable {
+        elevation: f64,
+        protraction: f64,
+        detail: String,
+    },
+}
+
+/// Two unit vectors normal to `d`.
+fn normals(d: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let helper = if d.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let e1 = d.cross(&helper).normalize();
+    (e1, d.cross(&e1))
+}
+
+impl<'a> Posture<'a> {
+    pub fn new(
+        model: &'a Model,
+        solver: &'a ConstraintSolver,
+        reference: &'a Frames,
+        protocol: &'a Protocol,
+        elevation: f64,
+        protraction: f64,
+    ) -> Result<Self, PostureError> {
+        let n = model.coordinates.len();
+        let mut held: Vec<(CoordinateIndex, f64)> = protocol.fixed.clone();
+        for (c, coord) in model.coordinates.iter().enumerate() {
+            if coord.locked && !held.iter().any(|(h, _)| *h == c) {
+                held.push((c, coord.default));
+            }
+        }
+        let free: Vec<CoordinateIndex> = (0..n)
+            .filter(|c| !held.iter().any(|(h, _)| h == c) && model.coordinates[*c].joint.is_some())
+            .collect();
+        let equations = solver.dependent.len() + 5;
+        if free.len() != equations + 1 {
+            return Err(PostureError::Count {
+                protocol: protocol.name.clone(),
+                equations,
+                unknowns: free.len(),
+            });
+        }
+        let mut p = Posture {
+            model,
+            solver,
+            protocol,
+            reference,
+            elevation,
+            protraction,
+            family: free[0],
+            unknowns: free[1..].to_vec(),
+            held,
+        };
+        // The family coordinate: the one whose removal leaves the best-conditioned Jacobian at
+        // the default pose (dependent coordinates are always solved).
+        let q0 = solver.default_pose.clone();
+        let mut best: Option<(f64, usize)> = None;
+        for (k, &candidate) in free.iter().enumerate() {
+            if solver.dependent.contains(&candidate) {
+                continue;
+            }
+            p.family = candidate;
+            p.unknowns = free.iter().copied().filter(|&c| c != candidate).collect();
+            let j = p.jacobian(&q0);
+            let sv = j.singular_values();
+            let cond = sv.max() / sv.min().max(1e-300);
+            if best.is_none_or(|(c, _)| cond < c) {
+                best = Some((cond, k));
+            }
+        }
+        let k = best.map_or(0, |(_, k)| k);
+        p.family = free[k];
+        p.unknowns = free.iter().copied().filter(|&c| c != p.family).collect();
+        Ok(p)
+    }
+
+    /// The residuals at pose `q`: constraint, angle targets, humeral direction, axial rotation.
+    pub fn residuals(&self, q: &[f64]) -> DVector<f64> {
+        let m = self.model;
+        let mut frames = Frames::new(m);
+        frames.update(m, q);
+        let mut r: Vec<f64> = self.solver.residuals_and_jacobian(m, &frames).0;
+        let pr = self.protocol;
+        r.push(measured(m, &frames, self.reference, &pr.elevation) - self.elevation);
+        r.push(measured(m, &frames, self.reference, &pr.protraction) - self.protraction);
+        let (u, e, t) = self.axes(&frames);
+        let (n1, n2) = normals(&pr.humeral_direction);
+        r.push(u.dot(&n1));
+        r.push(u.dot(&n2));
+        r.push(e.cross(&t).dot(&u));
+        DVector::from_vec(r)
+    }
+
+    /// The humeral axis u (GH centre → apparatus point), the epicondyle axis normal to it, and
+    /// the required direction of that axis (the reference normal to u, turned medially), all unit.
+    fn axes(&self, frames: &Frames) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let m = self.model;
+        let pr = self.protocol;
+        let p = frames.point(pr.apparatus.body, &pr.apparatus.location);
+        let c = frames.origin[m.joints[pr.humeral_joint].child];
+        let u = (p - c).try_normalize(0.0).unwrap_or_else(Vector3::y);
+        let at = |i: usize| frames.point(m.markers[i].body, &m.markers[i].location);
+        let project = |v: Vector3<f64>| {
+            (v - u * u.dot(&v))
+                .try_normalize(0.0)
+                .unwrap_or_else(Vector3::x)
+        };
+        let e = project(at(pr.lateral_epicondyle) - at(pr.medial_epicondyle));
+        // Medial (internal) rotation of a right arm turns the lateral epicondyle forward: a
+        // negative right-handed turn about the distal humeral axis.
+        let turn = Rotation3::from_axis_angle(&Unit::new_unchecked(u), -pr.internal_rotation);
+        let t = project(turn * pr.epicondyle_reference.into_inner());
+        (u, e, t)
+    }
+
+    fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
+        let k = self.unknowns.len();
+        let mut j = DMatrix::zeros(k, k);
+        let mut a = q.to_vec();
+        for (col, &c) in self.unknowns.iter().enumerate() {
+            a[c] = q[c] + FD_STEP;
+            let plus = self.residuals(&a);
+            a[c] = q[c] - FD_STEP;
+            let minus = self.residuals(&a);
+            a[c] = q[c];
+            j.set_column(col, &((plus - minus) / (2.0 * FD_STEP)));
+        }
+        j
+    }
+
+    /// Solves the unknowns of `q` in place (they are the start), with the family coordinate and
+    /// the held ones as given; `Err` with the reason when it does not converge within range.
+    pub fn solve(&self, q: &mut [f64]) -> Result<(), String> {
+        for &(c, v) in &self.held {
+            q[c] = v;
+        }
+        let mut worst = f64::INFINITY;
+        for _ in 0..MAX_ITERATIONS {
+            let r = self.residuals(q);
+            worst = r.amax();
+            if worst <= TOLERANCE {
+                return self.check(q);
+            }
+            let j = self.jacobian(q);
+            let Some(step) = j.lu().solve(&r) else {
+                return Err("the posture equations are singular".into());
+            };
+            let largest = step.amax();
+            let scale = if largest > MAX_STEP {
+                MAX_STEP / largest
+            } else {
+                1.0
+            };
+            for (k, &c) in self.unknowns.iter().enumerate() {
+                q[c] -= scale * step[k];
+            }
+        }
+        Err(format!("Newton did not converge (residual {worst:.2e})"))
+    }
+
+    /// The branch and range checks of a solved posture.
+    fn check(&self, q: &[f64]) -> Result<(), String> {
+        for (c, coord) in self.model.coordinates.iter().enumerate() {
+            if q[c] < coord.min || q[c] > coord.max {
+                return Err(format!(
+                    "{} = {:.4} is outside its range [{}, {}]",
+                    coord.name, q[c], coord.min, coord.max
+                ));
+            }
+        }
+        let mut frames = Frames::new(self.model);
+        frames.update(self.model, q);
+        let (u, e, t) = self.axes(&frames);
+        if u.dot(&self.protocol.humeral_direction) <= 0.0 {
+            return Err("the humerus points against the required direction".into());
+        }
+        if e.dot(&t) <= 0.0 {
+            return Err("the epicondyle axis is turned half a turn from the required one".into());
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,269 @@
+//! `simulate` on the default model: each reported posture is a fixed point that meets the
+//! protocol and the targets, and a maximum of the force along its family; the thesis-format
+//! output and the comparison with the thesis's Tables 2 and 5 are snapshotted.
+
+mod common;
+
+use model_tool::diagnostic::{Diagnostics, SourceFile};
+use model_tool::exercise::Simulator;
+use model_tool::exercise::posture::Posture;
+use model_tool::format::targets::{Target, read_targets};
+use model_tool::kinematics::Frames;
+use model_tool::report::simulation::{Simulation, error_pct, to_json_value, to_tables};
+use std::sync::OnceLock;
+
+fn targets(m: &model_tool::model::Model) -> Vec<Target> {
+    let path = "models/targets/garner_shim_male.csv";
+    let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+        .unwrap();
+    let protocols: Vec<&str> = m.protocols.iter().map(|p| p.name.as_str()).collect();
+    read_targets(
+        &SourceFile::new(path, text),
+        &protocols,
+        &mut Diagnostics::default(),
+    )
+    .unwrap()
+}
+
+fn simulated() -> &'static (model_tool::model::Model, Simulation) {
+    static S: OnceLock<(model_tool::model::Model, Simulation)> = OnceLock::new();
+    S.get_or_init(|| {
+        let m = common::model_file("models/shoulder_girdle.xml");
+        let s = Simulation::run(&m, &targets(&m), false).unwrap();
+        (m, s)
+    })
+}
+
+#[test]
+fn every_reported_posture_meets_its_protocol_and_targets() {
+    let (m, s) = simulated();
+    let sim = Simulator::new(m, false).unwrap();
+    let mut frames = Frames::new(m);
+    for e in &s.exercises {
+        assert!(
+            (e.elevation - e.target.elevation).abs() <= 1e-4,
+            "{}",
+            e.exercise
+        );
+        assert!(
+            (e.protraction - e.target.protraction).abs() <= 1e-4,
+            "{}",
+            e.exercise
+        );
+        frames.update(m, &e.coordinates);
+        assert!(
+            sim.solver.residual(m, &frames) <= 1e-12,
+            "{}: constraint",
+            e.exercise
+        );
+        for (c, coord) in m.coordinates.iter().enumerate() {
+            assert!(
+                e.coordinates[c] >= coord.min && e.coordinates[c] <= coord.max,
+                "{}: {} out of range",
+                e.exercise,
+                coord.name
+            );
+        }
+        let p = &m.protocols[m.protocol_index(&e.protocol).unwrap()];
+        let apparatus = frames.point(p.apparatus.body, &p.apparatus.location);
+        let centre = frames.origin[m.joints[p.humeral_joint].child];
+        let u = (apparatus - centre).normalize();
+        assert!(
+            u.dot(&p.humeral_direction) > 1.0 - 1e-12,
+            "{}: humeral axis",
+            e.exercise
+        );
+        for &(c, v) in &p.fixed {
+            assert_eq!(e.coordinates[c], v);
+        }
+    }
+}
+
+#[test]
+fn re_simulating_a_reported_posture_gives_the_reported_force_and_activations() {
+    let (m, s) = simulated();
+    let sim = Simulator::new(m, false).unwrap();
+    for e in &s.exercises {
+        let (force, muscles) = sim
+            .force_at(
+                &e.exercise,
+                m.protocol_index(&e.protocol).unwrap(),
+                &e.coordinates,
+            )
+            .unwrap();
+        assert!(
+            (force - e.force).abs() <= 1e-9 * e.force.abs().max(1.0),
+            "{}: {force} vs {}",
+            e.exercise,
+            e.force
+        );
+        for (a, b) in muscles.iter().zip(&e.muscles) {
+            assert_eq!(a.activation, b.activation, "{}", e.exercise);
+        }
+        // The force is Σ gain·muscle force, each muscle at the activation its gain asks for.
+        let sum: f64 = e.muscles.iter().map(|r| r.gain * r.state.force).sum();
+        assert!((sum - e.force).abs() < 1e-9 * e.force.abs().max(1.0));
+        for r in &e.muscles {
+            assert!((r.state.active_force + r.state.passive_force - r.state.force).abs() < 1e-6);
+            assert_eq!(
+                r.activation == model_tool::exercise::Activation::On,
+                r.gain > 0.01
+            );
+        }
+    }
+}
+
+#[test]
+fn each_posture_is_a_maximum_along_its_family() {
+    let (m, s) = simulated();
+    let sim = Simulator::new(m, false).unwrap();
+    let mut reference = Frames::new(m);
+    reference.update(m, &sim.solver.default_pose);
+    for e in &s.exercises {
+        let protocol = m.protocol_index(&e.protocol).unwrap();
+        let posture = Posture::new(
+            m,
+            &sim.solver,
+            &reference,
+            &m.protocols[protocol],
+            e.target.elevation,
+            e.target.protraction,
+        )
+        .unwrap();
+        let fam = posture.family;
+        for step in [-2e-3, 2e-3] {
+            let mut q = e.coordinates.clone();
+            q[fam] += step;
+            if posture.solve(&mut q).is_err() {
+                continue; // the family ends there: the optimum is at a limit
+            }
+            let (f, _) = sim.force_at(&e.exercise, protocol, &q).unwrap();
+            assert!(
+                f <= e.force + 1e-6 * e.force.abs(),
+                "{}: {f} at {step:+} beats {}",
+                e.exercise,
+                e.force
+            );
+        }
+    }
+}
+
+#[test]
+fn thesis_format_tables_and_the_comparison_with_the_thesis() {
+    let (m, s) = simulated();
+    // Thesis Table 2 (activations) and Table 5 'Initial' (forces), tests/data/thesis/.
+    let table2 = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/thesis/table2_activations.csv"
+    ))
+    .unwrap();
+    let table5 = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/thesis/table5_forces.csv"
+    ))
+    .unwrap();
+    let mut lines = table2.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (mut agree, mut cells) = (0, 0);
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let i = m.muscle_index(f[0]).unwrap();
+        for (k, ex) in header.iter().enumerate().skip(1) {
+            let e = s.exercises.iter().find(|e| e.exercise == *ex).unwrap();
+            let ours = e.muscles[i].activation.symbol() == "1";
+            cells += 1;
+            if ours == (f[k] == "1") {
+                agree += 1;
+            }
+        }
+    }
+    let mut comparison = format!(
+        "Table 2 activation cells that agree with the thesis: {agree} of {cells}\n\nexercise   thesis initial (N)  ours (N)  ours % error  thesis % error\n"
+    );
+    for line in table5.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let Some(e) = s.exercises.iter().find(|e| e.exercise == f[0]) else {
+            continue;
+        };
+        let thesis: f64 = f[2].parse::<f64>().unwrap().abs();
+        comparison.push_str(&format!(
+            "{:10} {:>18.0} {:>9.1} {:>13.1} {:>15}\n",
+            f[0],
+            thesis,
+            e.force,
+            error_pct(e),
+            f[3]
+        ));
+    }
+    comparison.push_str(&format!(
+        "TOTAL |% error|: ours {:.1}, thesis 403\n",
+        s.total_abs_error_pct()
+    ));
+    println!("{comparison}");
+    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+        insta::assert_snapshot!("simulate_default_vs_thesis", comparison);
+        insta::assert_snapshot!("simulate_default_tables", to_tables(m, s));
+    });
+    // The JSON has what scripts rely on.
+    let v = to_json_value(m, s);
+    assert_eq!(v["exercises"].as_array().unwrap().len(), 12);
+    for key in [
+        "name",
+        "protocol",
+        "target_force_n",
+        "force_n",
+        "error_pct",
+        "target_elevation_rad",
+        "elevation_rad",
+        "target_protraction_rad",
+        "protraction_rad",
+        "coordinates",
+        "muscles",
+    ] {
+        assert!(!v["exercises"][0][key].is_null(), "{key}");
+    }
+    for key in [
+        "name",
+        "activation",
+        "gain",
+        "musculotendon_length_m",
+        "fiber_length_m",
+        "normalized_fiber_length",
+        "active_force_n",
+        "passive_force_n",
+        "total_force_n",
+    ] {
+        assert!(!v["exercises"][0]["muscles"][0][key].is_null(), "{key}");
+    }
+    let total: f64 = v["exercises"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["error_pct"].as_f64().unwrap().abs())
+        .sum();
+    assert!((total - v["total_abs_error_pct"].as_f64().unwrap()).abs() < 1e-9);
+}
+
+#[test]
+fn bad_targets_get_positioned_errors() {
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let protocols: Vec<&str> = m.protocols.iter().map(|p| p.name.as_str()).collect();
+    let text = "exercise,protocol,force_n,elevation_rad,protraction_rad\nelev_lo,elevaton,1331.5,-0.05729,0.00506\nelev_lo,elevation,-5,0,0\nx,depression,abc,0,0\n";
+    let src = SourceFile::new("t.csv", text);
+    let mut d = Diagnostics::default();
+    assert!(read_targets(&src, &protocols, &mut d).is_none());
+    let lines: Vec<String> = d
+        .into_sorted()
+        .iter()
+        .map(|x| src.locate(x).to_string())
+        .collect();
+    assert_eq!(
+        lines,
+        [
+            "t.csv:2:9: error: exercise 'elev_lo': the model has no protocol 'elevaton'; did you mean `elevation`? (expected one of `elevation`, `depression`, `protraction`, `retraction`)",
+            "t.csv:3:1: error: exercise 'elev_lo' is listed twice",
+            "t.csv:3:19: error: column 'force_n': the measured force must be a positive magnitude in N, found -5",
+            "t.csv:4:14: error: column 'force_n': expected a finite number; `abc` is not a number",
+        ]
+    );
+}
