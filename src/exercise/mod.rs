@@ -277,7 +277,7 @@ impl<'a> Simulator<'a> {
         };
         let end_toward = |outside: f64| -> f64 {
             let (mut inside, mut outside) = (grid[best], outside);
-            for _ in 0..40 {
+            for _ in 0..30 {
                 let mid = 0.5 * (inside + outside);
                 if eval(mid, &solved[best].as_ref().unwrap().0).is_some() {
                     inside = mid
@@ -307,22 +307,37 @@ impl<'a> Simulator<'a> {
                 (q_best, f_best) = r;
             }
         }
+        // Golden section: one new evaluation per step.
         let ratio = 0.5 * (5f64.sqrt() - 1.0);
-        for _ in 0..40 {
-            if b - a < 1e-7 {
-                break;
-            }
-            let x1 = b - ratio * (b - a);
-            let x2 = a + ratio * (b - a);
-            let (r1, r2) = (eval(x1, &q_best), eval(x2, &q_best));
-            let f1 = r1.as_ref().map_or(f64::NEG_INFINITY, |r| r.1);
-            let f2 = r2.as_ref().map_or(f64::NEG_INFINITY, |r| r.1);
-            for r in [r1, r2].into_iter().flatten() {
+        let score = |r: &Option<(Vec<f64>, f64)>| r.as_ref().map_or(f64::NEG_INFINITY, |r| r.1);
+        let mut x1 = b - ratio * (b - a);
+        let mut x2 = a + ratio * (b - a);
+        let mut r1 = eval(x1, &q_best);
+        let mut r2 = eval(x2, &q_best);
+        while b - a > 1e-7 {
+            for r in [&r1, &r2].into_iter().flatten() {
                 if r.1 > f_best {
-                    (q_best, f_best) = r;
+                    (q_best, f_best) = r.clone();
                 }
             }
-            if f1 >= f2 { b = x2 } else { a = x1 }
+            if score(&r1) >= score(&r2) {
+                b = x2;
+                x2 = x1;
+                r2 = r1;
+                x1 = b - ratio * (b - a);
+                r1 = eval(x1, &q_best);
+            } else {
+                a = x1;
+                x1 = x2;
+                r1 = r2;
+                x2 = a + ratio * (b - a);
+                r2 = eval(x2, &q_best);
+            }
+        }
+        for r in [r1, r2].into_iter().flatten() {
+            if r.1 > f_best {
+                (q_best, f_best) = r;
+            }
         }
         // At a limit: the family's own range ends there, or the family ends (a coordinate
         // reaches its range, or no posture exists) within 1e-6 rad of the optimum.

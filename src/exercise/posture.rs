@@ -33,6 +33,8 @@ pub struct Posture<'a> {
     pub unknowns: Vec<CoordinateIndex>,
     /// Held coordinates with their values.
     held: Vec<(CoordinateIndex, f64)>,
+    /// Scratch frames for the residuals.
+    frames: std::cell::RefCell<Frames>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -103,6 +105,7 @@ impl<'a> Posture<'a> {
             family: free[0],
             unknowns: free[1..].to_vec(),
             held,
+            frames: std::cell::RefCell::new(Frames::new(model)),
         };
         // The family coordinate: the one whose removal leaves the best-conditioned Jacobian at
         // the default pose (dependent coordinates are always solved).
@@ -130,13 +133,15 @@ impl<'a> Posture<'a> {
     /// The residuals at pose `q`: constraint, angle targets, humeral direction, axial rotation.
     pub fn residuals(&self, q: &[f64]) -> DVector<f64> {
         let m = self.model;
-        let mut frames = Frames::new(m);
+        let mut frames = self.frames.borrow_mut();
         frames.update(m, q);
-        let mut r: Vec<f64> = self.solver.residuals_and_jacobian(m, &frames).0;
+        let frames = &*frames;
+        let mut r: Vec<f64> = Vec::with_capacity(self.unknowns.len());
+        self.solver.residuals(m, frames, &mut r);
         let pr = self.protocol;
-        r.push(measured(m, &frames, self.reference, &pr.elevation) - self.elevation);
-        r.push(measured(m, &frames, self.reference, &pr.protraction) - self.protraction);
-        let (u, e, t) = self.axes(&frames);
+        r.push(measured(m, frames, self.reference, &pr.elevation) - self.elevation);
+        r.push(measured(m, frames, self.reference, &pr.protraction) - self.protraction);
+        let (u, e, t) = self.axes(frames);
         let (n1, n2) = normals(&pr.humeral_direction);
         r.push(u.dot(&n1));
         r.push(u.dot(&n2));
@@ -187,6 +192,10 @@ impl<'a> Posture<'a> {
         for &(c, v) in &self.held {
             q[c] = v;
         }
+        // Newton with the Jacobian kept while each step at least halves the residual (a chord
+        // method); a fresh Jacobian otherwise.
+        let mut lu: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>> = None;
+        let mut previous = f64::INFINITY;
         let mut worst = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
             let r = self.residuals(q);
@@ -194,8 +203,11 @@ impl<'a> Posture<'a> {
             if worst <= TOLERANCE {
                 return self.check(q);
             }
-            let j = self.jacobian(q);
-            let Some(step) = j.lu().solve(&r) else {
+            if lu.is_none() || worst > 0.5 * previous {
+                lu = Some(self.jacobian(q).lu());
+            }
+            previous = worst;
+            let Some(step) = lu.as_ref().and_then(|lu| lu.solve(&r)) else {
                 return Err("the posture equations are singular".into());
             };
             let largest = step.amax();
@@ -221,7 +233,7 @@ impl<'a> Posture<'a> {
                 ));
             }
         }
-        let mut frames = Frames::new(self.model);
+        let mut frames = self.frames.borrow_mut();
         frames.update(self.model, q);
         let (u, e, t) = self.axes(&frames);
         if u.dot(&self.protocol.humeral_direction) <= 0.0 {

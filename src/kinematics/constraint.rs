@@ -272,6 +272,15 @@ impl ConstraintSolver {
         2.0 * s as f64 * w.dot(&v)
     }
 
+    /// Every constraint residual (one per point, in model order), appended to `out`.
+    pub fn residuals(&self, model: &Model, frames: &Frames, out: &mut Vec<f64>) {
+        for c in &model.constraints {
+            for p in &c.points {
+                out.push(point_residual(frames, c, p).0);
+            }
+        }
+    }
+
     /// Every constraint residual (one per point, in model order) and its gradient with respect
     /// to every coordinate: the rows of the constraint Jacobian.
     pub fn residuals_and_jacobian(
