@@ -66,6 +66,14 @@ fn a_fully_held_lever_gives_the_static_force() {
         let (qdd, _) = app.solve(&tau);
         assert!(qdd.norm() < 1e-12, "all motion is held");
     }
+    // Gravity (−9.80665 m/s² along y) on the link's and the hand's mass centres, over the lever:
+    // τ_g = −g (1.3·L/2 + 0.4·L), F = τ_g / L.
+    let expected = -9.80665 * (1.3 * 0.5 + 0.4);
+    assert!(
+        (app.gravity_force(&m, &frames, &chains) - expected).abs() < 1e-12,
+        "{}",
+        app.gravity_force(&m, &frames, &chains)
+    );
     // A muscle's gain is its moment arm over the lever.
     let mut paths = MusclePaths::new(&m);
     paths.update(&m, &frames, true);

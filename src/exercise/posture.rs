@@ -171,17 +171,18 @@ impl<'a> Posture<'a> {
         (u, e, t)
     }
 
+    /// Forward differences: the Jacobian only steers Newton (the residuals are exact), so its
+    /// O(h) error costs a little convergence rate, not accuracy.
     fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
         let k = self.unknowns.len();
         let mut j = DMatrix::zeros(k, k);
+        let base = self.residuals(q);
         let mut a = q.to_vec();
         for (col, &c) in self.unknowns.iter().enumerate() {
             a[c] = q[c] + FD_STEP;
             let plus = self.residuals(&a);
-            a[c] = q[c] - FD_STEP;
-            let minus = self.residuals(&a);
             a[c] = q[c];
-            j.set_column(col, &((plus - minus) / (2.0 * FD_STEP)));
+            j.set_column(col, &((plus - &base) / FD_STEP));
         }
         j
     }

@@ -243,7 +243,7 @@ pub fn to_tables(model: &Model, s: &Simulation) -> String {
     for (c, coord) in model.coordinates.iter().enumerate() {
         let _ = write!(o, "{:<22}", coord.name);
         for e in &s.exercises {
-            let _ = write!(o, " {:>9.4}", e.coordinates[c]);
+            let _ = write!(o, " {:>9.3}", e.coordinates[c]);
         }
         o.push('\n');
     }
