@@ -314,7 +314,7 @@ impl<'a> Simulator<'a> {
         let mut x2 = a + ratio * (b - a);
         let mut r1 = eval(x1, &q_best);
         let mut r2 = eval(x2, &q_best);
-        while b - a > 1e-7 {
+        while b - a > 1e-6 {
             for r in [&r1, &r2].into_iter().flatten() {
                 if r.1 > f_best {
                     (q_best, f_best) = r.clone();

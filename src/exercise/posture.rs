@@ -7,7 +7,7 @@
 //! system, found once per protocol); the other unknowns are solved by damped Newton with a
 //! central-difference Jacobian, continued along the family from the default pose.
 
-use crate::kinematics::angles::measured;
+use crate::kinematics::angles::absolute;
 use crate::kinematics::{ConstraintSolver, Frames};
 use crate::model::{CoordinateIndex, Model, Protocol};
 use nalgebra::{DMatrix, DVector, Rotation3, Unit, Vector3};
@@ -23,8 +23,6 @@ pub struct Posture<'a> {
     pub model: &'a Model,
     pub solver: &'a ConstraintSolver,
     pub protocol: &'a Protocol,
-    /// The solved default pose's frames (the angle measures' reference).
-    reference: &'a Frames,
     pub elevation: f64,
     pub protraction: f64,
     /// The coordinate that runs along the family.
@@ -35,6 +33,10 @@ pub struct Posture<'a> {
     held: Vec<(CoordinateIndex, f64)>,
     /// Scratch frames for the residuals.
     frames: std::cell::RefCell<Frames>,
+    /// The measures' values at the default pose (subtracted when relative), computed once.
+    offsets: (f64, f64),
+    /// The Jacobian where the last solve ended, to start the next one.
+    last_jacobian: std::cell::RefCell<Option<DMatrix<f64>>>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -99,13 +101,25 @@ impl<'a> Posture<'a> {
             model,
             solver,
             protocol,
-            reference,
             elevation,
             protraction,
             family: free[0],
             unknowns: free[1..].to_vec(),
             held,
             frames: std::cell::RefCell::new(Frames::new(model)),
+            last_jacobian: std::cell::RefCell::new(None),
+            offsets: (
+                if protocol.elevation.relative_to_default {
+                    absolute(model, reference, &protocol.elevation)
+                } else {
+                    0.0
+                },
+                if protocol.protraction.relative_to_default {
+                    absolute(model, reference, &protocol.protraction)
+                } else {
+                    0.0
+                },
+            ),
         };
         // The family coordinate: the one whose removal leaves the best-conditioned Jacobian at
         // the default pose (dependent coordinates are always solved).
@@ -139,8 +153,8 @@ impl<'a> Posture<'a> {
         let mut r: Vec<f64> = Vec::with_capacity(self.unknowns.len());
         self.solver.residuals(m, frames, &mut r);
         let pr = self.protocol;
-        r.push(measured(m, frames, self.reference, &pr.elevation) - self.elevation);
-        r.push(measured(m, frames, self.reference, &pr.protraction) - self.protraction);
+        r.push(absolute(m, frames, &pr.elevation) - self.offsets.0 - self.elevation);
+        r.push(absolute(m, frames, &pr.protraction) - self.offsets.1 - self.protraction);
         let (u, e, t) = self.axes(frames);
         let (n1, n2) = normals(&pr.humeral_direction);
         r.push(u.dot(&n1));
@@ -193,23 +207,28 @@ impl<'a> Posture<'a> {
         for &(c, v) in &self.held {
             q[c] = v;
         }
-        // Newton with the Jacobian kept while each step at least halves the residual (a chord
-        // method); a fresh Jacobian otherwise.
-        let mut lu: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>> = None;
-        let mut previous = f64::INFINITY;
-        let mut worst = f64::INFINITY;
+        // Broyden's method: the Jacobian of the last solve (postures along the family are
+        // close), updated by rank one each step; a fresh finite-difference Jacobian when a step
+        // fails to reduce the residual.
+        let mut j = match self.last_jacobian.borrow().clone() {
+            Some(j) => j,
+            None => self.jacobian(q),
+        };
+        let mut fresh = false;
+        let mut r = self.residuals(q);
+        let mut worst = r.amax();
         for _ in 0..MAX_ITERATIONS {
-            let r = self.residuals(q);
-            worst = r.amax();
             if worst <= TOLERANCE {
+                *self.last_jacobian.borrow_mut() = Some(j);
                 return self.check(q);
             }
-            if lu.is_none() || worst > 0.5 * previous {
-                lu = Some(self.jacobian(q).lu());
-            }
-            previous = worst;
-            let Some(step) = lu.as_ref().and_then(|lu| lu.solve(&r)) else {
-                return Err("the posture equations are singular".into());
+            let Some(step) = j.clone().lu().solve(&r) else {
+                if fresh {
+                    return Err("the posture equations are singular".into());
+                }
+                j = self.jacobian(q);
+                fresh = true;
+                continue;
             };
             let largest = step.amax();
             let scale = if largest > MAX_STEP {
@@ -217,9 +236,29 @@ impl<'a> Posture<'a> {
             } else {
                 1.0
             };
+            let dx = -step * scale;
             for (k, &c) in self.unknowns.iter().enumerate() {
-                q[c] -= scale * step[k];
+                q[c] += dx[k];
             }
+            let r_new = self.residuals(q);
+            let new_worst = r_new.amax();
+            if new_worst > 0.9 * worst && !fresh {
+                // Undo, and retry with a fresh Jacobian.
+                for (k, &c) in self.unknowns.iter().enumerate() {
+                    q[c] -= dx[k];
+                }
+                j = self.jacobian(q);
+                fresh = true;
+                continue;
+            }
+            let dd = dx.norm_squared();
+            if dd > 0.0 {
+                let correction = (&r_new - &r - &j * &dx) / dd;
+                j += correction * dx.transpose();
+            }
+            fresh = false;
+            r = r_new;
+            worst = new_worst;
         }
         Err(format!("Newton did not converge (residual {worst:.2e})"))
     }

@@ -42,7 +42,7 @@ impl Frames {
                 let axis = r * rot.axis.into_inner();
                 self.axis[rot.coordinate] = axis;
                 self.center[rot.coordinate] = center;
-                r *= Rotation3::from_axis_angle(&rot.axis, q[rot.coordinate]).matrix();
+                rotate(&mut r, &rot.axis, q[rot.coordinate]);
             }
             self.rotation[joint.child] = r;
             self.origin[joint.child] = center;
@@ -62,6 +62,30 @@ impl Frames {
     /// ∂x/∂q_c of a point `x` (ground) fixed to a body that coordinate `c` moves.
     pub fn point_velocity(&self, c: CoordinateIndex, x: &Vector3<f64>) -> Vector3<f64> {
         self.axis[c].cross(&(x - self.center[c]))
+    }
+}
+
+/// r ← r · Rot(axis, angle); about a coordinate axis only two columns change.
+fn rotate(r: &mut Matrix3<f64>, axis: &nalgebra::Unit<Vector3<f64>>, angle: f64) {
+    let (s, c) = angle.sin_cos();
+    let a = axis.into_inner();
+    let pair = if a == Vector3::x() {
+        Some((1, 2))
+    } else if a == Vector3::y() {
+        Some((2, 0))
+    } else if a == Vector3::z() {
+        Some((0, 1))
+    } else {
+        None
+    };
+    match pair {
+        // Rot about e_k maps e_i → c e_i + s e_j and e_j → −s e_i + c e_j, (i, j, k) cyclic.
+        Some((i, j)) => {
+            let (ci, cj) = (r.column(i).into_owned(), r.column(j).into_owned());
+            r.set_column(i, &(ci * c + cj * s));
+            r.set_column(j, &(cj * c - ci * s));
+        }
+        None => *r *= Rotation3::from_axis_angle(axis, angle).matrix(),
     }
 }
 
