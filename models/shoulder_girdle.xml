@@ -69,6 +69,7 @@
   <Muscles max_stress="330000" curves="thesis" tendon_strain_at_fom="0.0335">
     <Muscle name="subclav">
       <Origin body="thorax" location="0.0295 -0.0424 -0.002"/>
+      <Cylinder body="thorax" location="0.042 -0.028 0.032" orientation="-1.5707963267948966 0 0" radius="0.028" length="0.3" wrap="left"/>
       <Insertion body="clavicle" location="0.08 -0.01 0"/>
       <optimal_fiber_length min="0.00505" max="0.0808">0.0202</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0507</tendon_slack_length>
@@ -76,7 +77,7 @@
     </Muscle>
     <Muscle name="serants">
       <Origin body="scapula" location="-0.1029 0.024662 -0.030012"/>
-      <Cylinder body="thorax" location="0.0571 0.0063 0.0591" orientation="-1.5707963267948966 0 0" radius="0.04" length="0.3" wrap="right"/>
+      <Sphere body="thorax" location="0.078 -0.014 0.066" radius="0.028"/>
       <Insertion body="thorax" location="0.097725 0.00605 0.053925"/>
       <optimal_fiber_length min="0.028375" max="0.454">0.1135</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0027</tendon_slack_length>
@@ -84,7 +85,7 @@
     </Muscle>
     <Muscle name="serantm">
       <Origin body="scapula" location="-0.110725 -0.03468 -0.00546"/>
-      <Cylinder body="thorax" location="0.0556 0.0042 0.0585" orientation="-1.5707963267948966 0 0" radius="0.0442" length="0.3" wrap="right"/>
+      <Cylinder body="thorax" location="0.1 -0.004 0.062" orientation="-1.5707963267948966 0 0" radius="0.016" length="0.3" wrap="right"/>
       <Insertion body="thorax" location="0.10055 -0.0027 0.04405"/>
       <optimal_fiber_length min="0.044775" max="0.7164">0.1791</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0075</tendon_slack_length>
@@ -92,7 +93,7 @@
     </Muscle>
     <Muscle name="seranti">
       <Origin body="scapula" location="-0.119167 -0.104175 0.003895"/>
-      <Cylinder body="thorax" location="0.0779 -0.0928 0.0579" orientation="-1.5707963267948966 0 0" radius="0.0639" length="0.3" wrap="right"/>
+      <Cylinder body="thorax" location="0.09 -0.101 0.058" orientation="-1.5707963267948966 0 0" radius="0.056" length="0.3" wrap="right"/>
       <Insertion body="thorax" location="0.124967 -0.134667 0.01225"/>
       <optimal_fiber_length min="0.057875" max="0.926">0.2315</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">1e-4</tendon_slack_length>
@@ -121,6 +122,7 @@
     </Muscle>
     <Muscle name="trapt">
       <Origin body="thorax" location="0.004683 -0.0892 0.148033"/>
+      <Cylinder body="thorax" location="0.026 -0.029 0.128" orientation="-1.5707963267948966 0 0" radius="0.018" length="0.3" wrap="right"/>
       <Insertion body="scapula" location="-0.080837 0.008012 -0.001728"/>
       <optimal_fiber_length min="0.039775" max="0.6364">0.1591</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0042</tendon_slack_length>
@@ -142,6 +144,7 @@
     </Muscle>
     <Muscle name="rmjt2">
       <Origin body="thorax" location="-0.0011 0.04115 0.12015"/>
+      <Cylinder body="thorax" location="0.064 -0.001 0.044" orientation="-1.5707963267948966 0 0" radius="0.082" length="0.3" wrap="right"/>
       <Insertion body="scapula" location="-0.126795 -0.077915 -0.005515"/>
       <optimal_fiber_length min="0.043675" max="0.6988">0.1747</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0067</tendon_slack_length>
@@ -149,6 +152,7 @@
     </Muscle>
     <Muscle name="rmjt3">
       <Origin body="thorax" location="-0.00115 -0.0066 0.13985"/>
+      <Cylinder body="thorax" location="0.052 -0.034 0.038" orientation="-1.5707963267948966 0 0" radius="0.098" length="0.3" wrap="right"/>
       <Insertion body="scapula" location="-0.126485 -0.098575 -0.0061"/>
       <optimal_fiber_length min="0.045825" max="0.7332">0.1833</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0024</tendon_slack_length>
@@ -156,6 +160,7 @@
     </Muscle>
     <Muscle name="pmn">
       <Origin body="thorax" location="0.073725 -0.0906 -0.022325"/>
+      <Cylinder body="thorax" location="0.064 -0.049 0.024" orientation="-1.5707963267948966 0 0" radius="0.04" length="0.3" wrap="left"/>
       <Insertion body="scapula" location="-0.025402 -0.00246 -0.08168"/>
       <optimal_fiber_length min="0.037575" max="0.6012">0.1503</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">1e-4</tendon_slack_length>
@@ -164,7 +169,7 @@
     <Muscle name="pmjc">
       <Origin body="clavicle" location="0.07287 0.01192 -0.01566"/>
       <DoubleCylinder>
-        <UCylinder body="thorax" location="0.0398 -0.0111 0.0738" orientation="-1.5707963267948966 0 0" radius="0.0645" length="0.3" wrap="left"/>
+        <UCylinder body="thorax" location="0.108 -0.043 0.03" orientation="-1.5707963267948966 0 0" radius="0.01" length="0.3" wrap="left"/>
         <VCylinder body="humerus" location="0.0057 -0.073 -0.0042" orientation="1.56643 0.00610865 -0.953124" radius="0.01" length="0.1" wrap="right"/>
       </DoubleCylinder>
       <Insertion body="humerus" location="0.01148 -0.071435 -0.016815"/>
@@ -174,7 +179,10 @@
     </Muscle>
     <Muscle name="pmjs">
       <Origin body="thorax" location="0.010633 -0.055033 -0.020767"/>
-      <Cylinder body="humerus" location="0.0057 -0.073 -0.0042" orientation="1.56643 0.00610865 -0.953124" radius="0.01" length="0.1" wrap="right"/>
+      <DoubleCylinder>
+        <UCylinder body="thorax" location="0.028 -0.07 0.096" orientation="-1.5707963267948966 0 0" radius="0.116" length="0.3" wrap="left"/>
+        <VCylinder body="humerus" location="0.0057 -0.073 -0.0042" orientation="1.56643 0.00610865 -0.953124" radius="0.01" length="0.1" wrap="right"/>
+      </DoubleCylinder>
       <Insertion body="humerus" location="0.011113 -0.060913 -0.017707"/>
       <optimal_fiber_length min="0.04145" max="0.6632">0.1658</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0903</tendon_slack_length>
@@ -183,7 +191,7 @@
     <Muscle name="pmjr">
       <Origin body="thorax" location="0.0325 -0.14 -0.035367"/>
       <DoubleCylinder>
-        <UCylinder body="thorax" location="0.023 -0.1196 0.1185" orientation="-1.5707963267948966 0 0" radius="0.1488" length="0.3" wrap="left"/>
+        <UCylinder body="thorax" location="0.084 -0.116 -0.002" orientation="-1.5707963267948966 0 0" radius="0.016" length="0.3" wrap="left"/>
         <VCylinder body="humerus" location="0.0057 -0.073 -0.0042" orientation="1.56643 0.00610865 -0.953124" radius="0.01" length="0.1" wrap="right"/>
       </DoubleCylinder>
       <Insertion body="humerus" location="0.010673 -0.06855 -0.017013"/>
@@ -194,7 +202,7 @@
     <Muscle name="ltdt">
       <Origin body="thorax" location="0.0114 -0.16135 0.1504"/>
       <DoubleCylinder>
-        <UCylinder body="thorax" location="0.0251 -0.1152 0.0038" orientation="-1.5707963267948966 0 0" radius="0.1438" length="0.3" wrap="right"/>
+        <UCylinder body="thorax" location="0.05 -0.115 0.058" orientation="-1.5707963267948966 0 0" radius="0.088" length="0.3" wrap="right"/>
         <VCylinder body="humerus" location="0.0057 -0.073 -0.0042" orientation="1.56643 0.00610865 -0.953124" radius="0.01" length="0.1" wrap="right"/>
       </DoubleCylinder>
       <Insertion body="humerus" location="0.001755 -0.04118 -0.01744"/>
@@ -205,7 +213,7 @@
     <Muscle name="ltdl">
       <Origin body="thorax" location="0.01635 -0.2812 0.1336"/>
       <DoubleCylinder>
-        <UCylinder body="thorax" location="0.0413 -0.2032 0.0295" orientation="-1.5707963267948966 0 0" radius="0.1061" length="0.3" wrap="right"/>
+        <UCylinder body="thorax" location="0.066 -0.174 0.07" orientation="-1.5707963267948966 0 0" radius="0.074" length="0.3" wrap="right"/>
         <VCylinder body="humerus" location="0.0057 -0.073 -0.0042" orientation="1.56643 0.00610865 -0.953124" radius="0.01" length="0.1" wrap="right"/>
       </DoubleCylinder>
       <Insertion body="humerus" location="0.001755 -0.04118 -0.01744"/>
@@ -216,7 +224,7 @@
     <Muscle name="ltdi">
       <Origin body="thorax" location="0.0917 -0.3031 0.09215"/>
       <DoubleCylinder>
-        <UCylinder body="thorax" location="0.0757 -0.2152 0.0577" orientation="-1.5707963267948966 0 0" radius="0.037" length="0.3" wrap="right"/>
+        <UCylinder body="thorax" location="0.122 -0.185 0.072" orientation="-1.5707963267948966 0 0" radius="0.034" length="0.3" wrap="right"/>
         <VCylinder body="humerus" location="0.0057 -0.073 -0.0042" orientation="1.56643 0.00610865 -0.953124" radius="0.01" length="0.1" wrap="right"/>
       </DoubleCylinder>
       <Insertion body="humerus" location="0.001755 -0.04118 -0.01744"/>

@@ -267,3 +267,57 @@ fn bad_targets_get_positioned_errors() {
         ]
     );
 }
+
+/// docs/model.md "Obstacles": no path dips more than 0.5 mm deeper into the thorax ellipsoid
+/// than its deeper attachment, at the default pose or any simulated posture (0.5 mm: the
+/// criterion the chest obstacles were placed by; the ellipsoid itself only approximates the
+/// rib cage to several millimetres).
+#[test]
+fn no_path_passes_through_the_thorax_at_the_default_pose_or_the_12_postures() {
+    use model_tool::path::MusclePaths;
+    use model_tool::path::clearance::dip;
+    let (m, s) = simulated();
+    let sim = Simulator::new(m, false).unwrap();
+    let mut poses = vec![("default".to_string(), sim.solver.default_pose.clone())];
+    poses.extend(
+        s.exercises
+            .iter()
+            .map(|e| (e.exercise.clone(), e.coordinates.clone())),
+    );
+    let paths = MusclePaths::new(m);
+    let mut frames = Frames::new(m);
+    let mut worst = (0.0f64, String::new());
+    for (pose, q) in &poses {
+        frames.update(m, q);
+        for (i, muscle) in m.muscles.iter().enumerate() {
+            let x = dip(&m.constraints[0], &frames, &paths.points(m, &frames, i)).excess();
+            assert!(
+                x <= 5e-4,
+                "{} at {pose}: {:.2} mm deeper than its attachments",
+                muscle.name,
+                x * 1e3
+            );
+            if x > worst.0 {
+                worst = (x, format!("{} at {pose}", muscle.name));
+            }
+        }
+    }
+    // The measure is live: without its chest cylinder latissimus ltdt cuts deep at some pose.
+    let mut bare = m.clone();
+    let ltdt = bare.muscles.iter().position(|x| x.name == "ltdt").unwrap();
+    bare.muscles[ltdt].path.obstacle = None;
+    let bare_paths = MusclePaths::new(&bare);
+    let deepest = poses
+        .iter()
+        .map(|(_, q)| {
+            frames.update(&bare, q);
+            dip(
+                &bare.constraints[0],
+                &frames,
+                &bare_paths.points(&bare, &frames, ltdt),
+            )
+            .excess()
+        })
+        .fold(0.0, f64::max);
+    assert!(deepest > 0.02, "straight ltdt dips only {deepest}");
+}

@@ -137,33 +137,34 @@ struct Bundle {
     wrap: Wrap,
 }
 
-/// A vertical cylinder on the thorax standing in for the chest wall where a bundle's straight
-/// line would cut the thorax ellipsoid: the osculating circle of the ellipsoid's horizontal
-/// section at the surface point over the line's deepest point, shrunk where needed to keep the
-/// attachments 1 mm outside it (docs/model.md). `side` is the outward normal there (thorax x,
-/// z): the side the bundle passes.
+/// A vertical cylinder on the thorax that keeps a bundle from cutting through the thorax
+/// ellipsoid at the default pose and the 12 simulated postures, placed by
+/// `examples/tune_chest_cylinders.rs` (docs/model.md): the one giving the shortest paths among
+/// those whose paths dip at most 0.5 mm deeper than their attachments, with both attachments
+/// at least 1 mm outside it at every one of those poses.
 struct ThoraxCylinder {
     center: [f64; 3],
     radius: f64,
-    side: [f64; 2],
+    sense: WrapSense,
 }
 
 /// The obstacle set of a bundle.
 enum Wrap {
     None,
-    /// DAS3's humeral cylinder `ter_lat_pec`, as DAS3 uses it.
-    Humerus,
     /// Over the chest wall cylinder.
     Thorax(ThoraxCylinder),
+    /// Over a sphere on the thorax (centre, radius, m): where every vertical cylinder clearing
+    /// the thorax would hold the path past half a turn in some posture (a jump in length).
+    ThoraxSphere([f64; 3], f64),
     /// Over the chest wall cylinder, then DAS3's humeral cylinder `ter_lat_pec`.
     ThoraxThenHumerus(ThoraxCylinder),
 }
 
-const fn chest(center: [f64; 3], radius: f64, side: [f64; 2]) -> ThoraxCylinder {
+const fn chest(center: [f64; 3], radius: f64, sense: WrapSense) -> ThoraxCylinder {
     ThoraxCylinder {
         center,
         radius,
-        side,
+        sense,
     }
 }
 
@@ -174,7 +175,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.0202,
         lst: 0.0507,
         fom: 144.0,
-        wrap: Wrap::None,
+        wrap: Wrap::Thorax(chest([0.042, -0.028, 0.032], 0.028, WrapSense::Left)),
     },
     Bundle {
         name: "serants",
@@ -182,7 +183,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1135,
         lst: 0.0027,
         fom: 268.1,
-        wrap: Wrap::Thorax(chest([0.0571, 0.0063, 0.0591], 0.04, [0.992, -0.125])),
+        wrap: Wrap::ThoraxSphere([0.078, -0.014, 0.066], 0.028),
     },
     Bundle {
         name: "serantm",
@@ -190,7 +191,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1791,
         lst: 0.0075,
         fom: 132.1,
-        wrap: Wrap::Thorax(chest([0.0556, 0.0042, 0.0585], 0.0442, [0.959, 0.283])),
+        wrap: Wrap::Thorax(chest([0.100, -0.004, 0.062], 0.016, WrapSense::Right)),
     },
     Bundle {
         name: "seranti",
@@ -205,7 +206,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.2315,
         lst: 0.0001,
         fom: 277.5,
-        wrap: Wrap::Thorax(chest([0.0779, -0.0928, 0.0579], 0.0639, [0.95, 0.314])),
+        wrap: Wrap::Thorax(chest([0.090, -0.101, 0.058], 0.056, WrapSense::Right)),
     },
     Bundle {
         name: "trapc",
@@ -244,7 +245,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1591,
         lst: 0.0042,
         fom: 409.2,
-        wrap: Wrap::None,
+        wrap: Wrap::Thorax(chest([0.026, -0.029, 0.128], 0.018, WrapSense::Right)),
     },
     Bundle {
         name: "lvs",
@@ -268,7 +269,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1747,
         lst: 0.0067,
         fom: 136.5,
-        wrap: Wrap::None,
+        wrap: Wrap::Thorax(chest([0.064, -0.001, 0.044], 0.082, WrapSense::Right)),
     },
     Bundle {
         name: "rmjt3",
@@ -276,7 +277,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1833,
         lst: 0.0024,
         fom: 81.9,
-        wrap: Wrap::None,
+        wrap: Wrap::Thorax(chest([0.052, -0.034, 0.038], 0.098, WrapSense::Right)),
     },
     Bundle {
         name: "pmn",
@@ -284,7 +285,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1503,
         lst: 0.0001,
         fom: 160.6,
-        wrap: Wrap::None,
+        wrap: Wrap::Thorax(chest([0.064, -0.049, 0.024], 0.040, WrapSense::Left)),
     },
     Bundle {
         name: "pmjc",
@@ -292,7 +293,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.2265,
         lst: 0.0045,
         fom: 342.5,
-        wrap: Wrap::ThoraxThenHumerus(chest([0.0398, -0.0111, 0.0738], 0.0645, [0.72, -0.694])),
+        wrap: Wrap::ThoraxThenHumerus(chest([0.108, -0.043, 0.030], 0.010, WrapSense::Left)),
     },
     Bundle {
         name: "pmjs",
@@ -300,7 +301,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1658,
         lst: 0.0903,
         fom: 484.4,
-        wrap: Wrap::Humerus,
+        wrap: Wrap::ThoraxThenHumerus(chest([0.028, -0.070, 0.096], 0.116, WrapSense::Left)),
     },
     Bundle {
         name: "pmjr",
@@ -308,7 +309,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1776,
         lst: 0.0958,
         fom: 367.8,
-        wrap: Wrap::ThoraxThenHumerus(chest([0.023, -0.1196, 0.1185], 0.1488, [0.477, -0.879])),
+        wrap: Wrap::ThoraxThenHumerus(chest([0.084, -0.116, -0.002], 0.016, WrapSense::Left)),
     },
     Bundle {
         name: "ltdt",
@@ -316,7 +317,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.3487,
         lst: 0.1475,
         fom: 173.4,
-        wrap: Wrap::ThoraxThenHumerus(chest([0.0251, -0.1152, 0.0038], 0.1438, [0.496, 0.868])),
+        wrap: Wrap::ThoraxThenHumerus(chest([0.050, -0.115, 0.058], 0.088, WrapSense::Right)),
     },
     Bundle {
         name: "ltdl",
@@ -324,7 +325,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.3478,
         lst: 0.1992,
         fom: 173.9,
-        wrap: Wrap::ThoraxThenHumerus(chest([0.0413, -0.2032, 0.0295], 0.1061, [0.639, 0.769])),
+        wrap: Wrap::ThoraxThenHumerus(chest([0.066, -0.174, 0.070], 0.074, WrapSense::Right)),
     },
     Bundle {
         name: "ltdi",
@@ -332,7 +333,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.4817,
         lst: 0.1089,
         fom: 125.5,
-        wrap: Wrap::ThoraxThenHumerus(chest([0.0757, -0.2152, 0.0577], 0.037, [0.941, 0.337])),
+        wrap: Wrap::ThoraxThenHumerus(chest([0.122, -0.185, 0.072], 0.034, WrapSense::Right)),
     },
 ];
 
@@ -580,8 +581,14 @@ pub fn shoulder_girdle(das3: &str) -> Result<String, RecipeError> {
         };
         match &b.wrap {
             Wrap::None => {}
-            Wrap::Humerus => path.push(PathElement::Cylinder(humeral()?)),
             Wrap::Thorax(t) => path.push(PathElement::Cylinder(chest_cylinder(t))),
+            Wrap::ThoraxSphere(center, radius) => path.push(PathElement::Sphere(Sphere {
+                body: s("thorax".into()),
+                location: s(*center),
+                orientation: None,
+                radius: s(*radius),
+                at: At::default(),
+            })),
             Wrap::ThoraxThenHumerus(t) => {
                 path.push(PathElement::DoubleCylinder(Box::new(DoubleCylinder {
                     u_cylinder: chest_cylinder(t),
@@ -657,14 +664,13 @@ fn chest_cylinder(t: &ThoraxCylinder) -> Cylinder {
         orientation: Some(s(UPRIGHT)),
         radius: s(t.radius),
         length: Some(s(0.3)),
-        wrap: s(WrapSense::Right),
+        wrap: s(t.sense),
         at: At::default(),
     }
 }
 
-/// Gives every cylinder the sense that takes the bundle round the side it passes at the solved
-/// default pose: the chest cylinders on their authored outward side, DAS3's humeral cylinder on
-/// the side of its axis the straight line passes.
+/// Gives DAS3's humeral cylinder the sense that takes each bundle round the side of its axis
+/// that the straight line passes at the solved default pose (the chest cylinders carry theirs).
 fn set_senses(doc: &mut Document) -> Result<(), RecipeError> {
     use crate::kinematics::{ConstraintSolver, Frames};
     use crate::path::Placement;
@@ -682,44 +688,20 @@ fn set_senses(doc: &mut Document) -> Result<(), RecipeError> {
     let mut frames = Frames::new(&model);
     frames.update(&model, &solver.default_pose);
     let set = doc.muscles.as_mut().expect("built with muscles");
-    for (muscle, (b, m)) in set
-        .muscles
-        .iter_mut()
-        .zip(BUNDLES.iter().zip(&model.muscles))
-    {
+    for (muscle, m) in set.muscles.iter_mut().zip(&model.muscles) {
         let ground = |a: &crate::model::Attachment| frames.point(a.body, &a.location);
         let (p, q) = (
             ground(&m.path.points[0]),
             ground(&m.path.points[m.path.points.len() - 1]),
         );
-        let chest_side = |t: &ThoraxCylinder| Some(nalgebra::Vector2::new(t.side[0], -t.side[1]));
-        let sense = |frame: &crate::model::ObstacleFrame, side: Option<nalgebra::Vector2<f64>>| {
-            let o = Placement::new(&frames, frame);
-            sense_toward(&o.to_local(&p), &o.to_local(&q), side)
-        };
         for element in muscle.path.iter_mut() {
-            match (element, &m.path.obstacle, &b.wrap) {
-                (
-                    PathElement::Cylinder(c),
-                    Some((_, crate::model::Obstacle::Cylinder(oc))),
-                    wrap,
-                ) => {
-                    let side = if let Wrap::Thorax(t) = wrap {
-                        chest_side(t)
-                    } else {
-                        None
-                    };
-                    c.wrap = s(sense(&oc.frame, side));
-                }
-                (
-                    PathElement::DoubleCylinder(dc),
-                    Some((_, crate::model::Obstacle::DoubleCylinder { u, v })),
-                    Wrap::ThoraxThenHumerus(t),
-                ) => {
-                    dc.u_cylinder.wrap = s(sense(&u.frame, chest_side(t)));
-                    dc.v_cylinder.wrap = s(sense(&v.frame, None));
-                }
-                _ => {}
+            if let (
+                PathElement::DoubleCylinder(dc),
+                Some((_, crate::model::Obstacle::DoubleCylinder { v, .. })),
+            ) = (element, &m.path.obstacle)
+            {
+                let o = Placement::new(&frames, &v.frame);
+                dc.v_cylinder.wrap = s(sense_toward(&o.to_local(&p), &o.to_local(&q), None));
             }
         }
     }

@@ -9,6 +9,7 @@
 //! generalized force of that force system is the moment arm: r_j = Σ f·∂x/∂q_j, with
 //! ∂x/∂q_j = ω_j × (x − c_j) for the joints between the ground and the point's body.
 
+pub mod clearance;
 pub mod cylinder;
 pub mod double_cylinder;
 pub mod sphere;
