@@ -168,3 +168,75 @@ fn a_bad_poses_file_gets_line_and_column_errors_and_no_output() {
          tests/poses/bad.csv:4:1: error: this row has 2 fields; the header has 3\n"
     );
 }
+
+/// issue 4: `inspect` at the 12 postures `simulate` finds (handed over as a pose file) holds the
+/// contact and gives the lengths simulate used.
+#[test]
+fn inspect_at_the_simulated_postures_of_the_default_model() {
+    let dir = std::env::temp_dir().join(format!("model-tool-poses-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let poses = dir.join("postures.csv");
+    let out = tool(&[
+        "simulate",
+        "models/shoulder_girdle.xml",
+        "models/targets/garner_shim_male.csv",
+        "--format",
+        "poses",
+        "-o",
+        poses.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = tool(&[
+        "inspect",
+        "models/shoulder_girdle.xml",
+        "--poses",
+        poses.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let out = tool(&[
+        "simulate",
+        "models/shoulder_girdle.xml",
+        "models/targets/garner_shim_male.csv",
+        "--format",
+        "json",
+    ]);
+    assert!(out.status.success());
+    let sim: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let poses = json.as_array().expect("one entry per pose");
+    assert_eq!(poses.len(), 12);
+    for (pose, exercise) in poses.iter().zip(sim["exercises"].as_array().unwrap()) {
+        assert_eq!(pose["pose"], exercise["name"]);
+        let residual = pose["constraint_residual"].as_f64().unwrap();
+        assert!(residual <= 1e-12, "{}: {residual}", pose["pose"]);
+        for (m, e) in pose["muscles"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(exercise["muscles"].as_array().unwrap())
+        {
+            let (l, le) = (
+                m["length_m"].as_f64().unwrap(),
+                e["musculotendon_length_m"].as_f64().unwrap(),
+            );
+            assert!(
+                (l - le).abs() <= 1e-12,
+                "{} {}: {l} vs {le}",
+                pose["pose"],
+                m["name"]
+            );
+            assert!(l > 0.03 && l < 0.6, "{} {}: {l}", pose["pose"], m["name"]);
+        }
+    }
+}

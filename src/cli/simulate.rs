@@ -1,7 +1,7 @@
 use super::EXIT_USAGE;
 use model_tool::diagnostic::{Diagnostics, SourceFile};
 use model_tool::format::targets::read_targets;
-use model_tool::report::simulation::{Simulation, to_csv, to_json, to_tables};
+use model_tool::report::simulation::{Simulation, to_csv, to_json, to_poses_csv, to_tables};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -10,6 +10,7 @@ pub enum Format {
     Table,
     Json,
     Csv,
+    Poses,
 }
 
 #[derive(clap::Args, Debug)]
@@ -19,7 +20,7 @@ pub struct Args {
     /// The measured exercises: exercise,protocol,force_n,elevation_rad,protraction_rad[,weight].
     targets: PathBuf,
     /// `table`: the thesis's tables for this model; `json`: everything, for scripts; `csv`: one
-    /// row per exercise.
+    /// row per exercise; `poses`: the maximal-force postures as a pose file for `inspect --poses`.
     #[arg(long, value_enum, default_value = "table")]
     format: Format,
     /// Include gravity (the load cell is otherwise taken as tared with the arm relaxed).
@@ -69,6 +70,7 @@ pub fn run(args: Args) -> ExitCode {
         Format::Table => to_tables(&model, &simulation),
         Format::Json => to_json(&model, &simulation),
         Format::Csv => to_csv(&model, &simulation),
+        Format::Poses => to_poses_csv(&model, &simulation),
     };
     super::emit(args.output.as_deref(), &text)
 }

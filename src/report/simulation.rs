@@ -209,6 +209,26 @@ pub fn to_csv(model: &Model, s: &Simulation) -> String {
     out
 }
 
+/// The maximal-force postures as a pose file for `inspect --poses`: `pose` (the exercise) and
+/// one column per coordinate, rad.
+pub fn to_poses_csv(model: &Model, s: &Simulation) -> String {
+    let mut out = String::from("pose");
+    for c in &model.coordinates {
+        out.push(',');
+        out.push_str(&c.name);
+    }
+    out.push('\n');
+    for e in &s.exercises {
+        out.push_str(&e.exercise);
+        for &v in &e.coordinates {
+            out.push(',');
+            out.push_str(&format_number(v));
+        }
+        out.push('\n');
+    }
+    out
+}
+
 /// The thesis-format tables of a simulation: Table 2 (activations), Table 3 (joint angles),
 /// Table 4 (angles achieved), Table 5 (forces and errors), Appendix A (forces per muscle),
 /// Appendix C (fibre lengths).
