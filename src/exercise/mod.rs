@@ -2,6 +2,7 @@
 //! meet the protocol and the target angles, the activations from the gains' signs, and the
 //! exercise force (design §4.6).
 
+pub mod gradient;
 pub mod posture;
 
 use crate::dynamics::{Apparatus, ApparatusError};

@@ -2,9 +2,11 @@
 
 pub mod curves;
 pub mod equilibrium;
+pub mod sensitivity;
 
 pub use curves::Curves;
 pub use equilibrium::{EquilibriumError, State, Unit};
+pub use sensitivity::ForceDerivatives;
 
 use crate::format::document::TendonModel;
 use crate::model::Muscle;

@@ -1,0 +1,32 @@
+//! The derivative of an exercise's maximal force with respect to every muscle's Lom and Lst.
+//!
+//! The maximal force is F(q*(p), p) over the posture family; the family does not depend on the
+//! muscle parameters, so by the envelope theorem dF/dp = ∂F/∂p at q* — at an interior maximum
+//! because ∂F/∂q vanishes along the family there, at a family end because the end is kinematic.
+//! At q* the force is Σ gain·F_m with gains and activations fixed by the posture alone (design
+//! §4.7), so each parameter enters through its own muscle only.
+
+use super::ExerciseResult;
+use crate::model::{Model, Strength};
+use crate::muscle::{ForceDerivatives, Unit};
+
+/// ∂F_e/∂Lom and ∂F_e/∂Lst per muscle (N/m), in the model's muscle order.
+pub fn force_gradient(model: &Model, result: &ExerciseResult) -> Vec<ForceDerivatives> {
+    model
+        .muscles
+        .iter()
+        .zip(&result.muscles)
+        .map(|(muscle, at)| {
+            let unit = Unit::of(muscle);
+            let dfom_dlom = match muscle.strength {
+                Strength::Volume(_) => -unit.max_isometric_force / unit.optimal_fiber_length,
+                Strength::MaxIsometricForce(_) => 0.0,
+            };
+            let d = unit.force_derivatives(at.length, at.activation.level(), &at.state, dfom_dlom);
+            ForceDerivatives {
+                optimal_fiber_length: at.gain * d.optimal_fiber_length,
+                tendon_slack_length: at.gain * d.tendon_slack_length,
+            }
+        })
+        .collect()
+}

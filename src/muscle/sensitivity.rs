@@ -1,0 +1,170 @@
+//! How the equilibrium tendon force of a unit at a fixed musculotendon length moves with its
+//! optimal fibre length Lom and tendon slack length Lst: the partial derivatives the fit's
+//! gradient is made of (design §4.7: by the envelope theorem the maximal exercise force moves
+//! with a parameter as its partial derivative at the optimal posture, and the exercise force is
+//! Σ gain·force with gains that do not depend on the parameters).
+//!
+//! With the constant-thickness pennation model the fibre's projection on the tendon is
+//! Lom·P(l̃), P = √(l̃² − sin²α₀), and cos α = P/l̃ does not depend on Lom. The equilibrium
+//! R(l̃; Lom, Lst) = f_T(ε) − (a f_L + f_P)(l̃)·P/l̃ = 0 with ε = (L_mt − Lom·P)/Lst − 1 defines
+//! l̃ implicitly: dl̃/dp = −(∂R/∂p)/(∂R/∂l̃), and F = Fom·f_T(ε).
+
+use super::equilibrium::{State, Unit};
+
+/// ∂F/∂Lom and ∂F/∂Lst of the tendon force, N/m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForceDerivatives {
+    pub optimal_fiber_length: f64,
+    pub tendon_slack_length: f64,
+}
+
+impl Unit {
+    /// The derivatives of the force of `state` (the equilibrium at `mtl`, `activation`).
+    /// `dfom_dlom` is how Fom moves with Lom: −Fom/Lom when it comes from a volume, 0 when
+    /// given.
+    pub fn force_derivatives(
+        &self,
+        mtl: f64,
+        activation: f64,
+        state: &State,
+        dfom_dlom: f64,
+    ) -> ForceDerivatives {
+        if state.slack {
+            // No force on either side of the (measure-zero) onset of tension.
+            return ForceDerivatives {
+                optimal_fiber_length: 0.0,
+                tendon_slack_length: 0.0,
+            };
+        }
+        let lom = self.optimal_fiber_length;
+        let lst = self.tendon_slack_length;
+        let fom = self.max_isometric_force;
+        let s0 = self.pennation_angle.sin();
+        let l = state.normalized_fiber_length;
+        let p = (l * l - s0 * s0).max(0.0).sqrt();
+        let cos = if l > 0.0 { p / l } else { 0.0 };
+        let dp = if p > 0.0 { l / p } else { f64::INFINITY };
+        let dcos = if p > 0.0 { s0 * s0 / (l * l * p) } else { 0.0 };
+        let (fl, dfl) = self.curves.active(l);
+        let (fp, dfp) = self.curves.passive(l);
+        let along = activation * fl + fp;
+        let dalong = activation * dfl + dfp;
+        // d(fibre force / Fom)/dl̃ along the tendon.
+        let dfibre = dalong * cos + along * dcos;
+        if self.rigid_tendon {
+            // l̃ = √(((L_mt − Lst)/Lom)² + sin²α₀): the fibre takes what the tendon leaves.
+            let d = mtl - lst;
+            let dl_dlst = -d / (lom * lom * l);
+            let dl_dlom = -d * d / (lom * lom * lom * l);
+            return ForceDerivatives {
+                optimal_fiber_length: dfom_dlom * along * cos + fom * dfibre * dl_dlom,
+                tendon_slack_length: fom * dfibre * dl_dlst,
+            };
+        }
+        let strain = state.tendon_strain;
+        let (ft, dft) = self.curves.tendon(strain);
+        // ε as a function of l̃, Lom, Lst.
+        let de_dl = -lom * dp / lst;
+        let de_dlom = -p / lst;
+        let de_dlst = -(1.0 + strain) / lst;
+        // R = f_T(ε) − fibre(l̃).
+        let dr_dl = dft * de_dl - dfibre;
+        let dl = |de_dparam: f64| -(dft * de_dparam) / dr_dl;
+        ForceDerivatives {
+            optimal_fiber_length: dfom_dlom * ft + fom * dft * (de_dl * dl(de_dlom) + de_dlom),
+            tendon_slack_length: fom * dft * (de_dl * dl(de_dlst) + de_dlst),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::format::document::CurveSet;
+    use crate::muscle::Curves;
+
+    /// A unit whose Fom comes from a volume (120 N·m / Lom) when `by_volume`, else 1000 N.
+    fn unit(
+        set: CurveSet,
+        pennation: f64,
+        rigid: bool,
+        by_volume: bool,
+        lom: f64,
+        lst: f64,
+    ) -> Unit {
+        Unit {
+            optimal_fiber_length: lom,
+            tendon_slack_length: lst,
+            max_isometric_force: if by_volume { 120.0 / lom } else { 1000.0 },
+            pennation_angle: pennation,
+            curves: Curves {
+                set,
+                tendon_strain_at_fom: 0.0335,
+            },
+            rigid_tendon: rigid,
+        }
+    }
+
+    #[test]
+    fn derivatives_equal_central_differences() {
+        let (lom, lst) = (0.12, 0.10);
+        let mut checked = 0;
+        for set in [CurveSet::Thesis, CurveSet::Thelen2003] {
+            for pen in [0.0, 0.3] {
+                for rigid in [false, true] {
+                    for by_volume in [true, false] {
+                        // Fibre lengths from about 0.6 to 1.35 Lom: inside the smooth part of
+                        // every curve (the thesis curve's linear extensions and the tendon's
+                        // slack kink lie outside), and between the thesis curve's knots (every
+                        // 0.025 l̃, where it is only C¹).
+                        for mtl in [0.1765, 0.1912, 0.2113, 0.2341, 0.2587] {
+                            for a in [0.0, 1.0] {
+                                let f = |lom: f64, lst: f64| {
+                                    unit(set, pen, rigid, by_volume, lom, lst)
+                                        .equilibrium(mtl, a)
+                                        .unwrap()
+                                        .force
+                                };
+                                let u = unit(set, pen, rigid, by_volume, lom, lst);
+                                let state = u.equilibrium(mtl, a).unwrap();
+                                if state.force < 1.0 {
+                                    continue;
+                                }
+                                let dfom = if by_volume {
+                                    -u.max_isometric_force / lom
+                                } else {
+                                    0.0
+                                };
+                                let d = u.force_derivatives(mtl, a, &state, dfom);
+                                let h = 1e-7;
+                                let fd_lom = (f(lom + h, lst) - f(lom - h, lst)) / (2.0 * h);
+                                let fd_lst = (f(lom, lst + h) - f(lom, lst - h)) / (2.0 * h);
+                                let scale = u.max_isometric_force / lom;
+                                for (what, analytic, fd) in [
+                                    ("Lom", d.optimal_fiber_length, fd_lom),
+                                    ("Lst", d.tendon_slack_length, fd_lst),
+                                ] {
+                                    assert!(
+                                        (analytic - fd).abs() <= 1e-6 * scale,
+                                        "{set:?} pen {pen} rigid {rigid} volume {by_volume} mtl {mtl} a {a} {what}: {analytic} vs {fd} (l̃ {})",
+                                        state.normalized_fiber_length
+                                    );
+                                }
+                                checked += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(checked >= 60, "only {checked} cases carried force");
+    }
+
+    #[test]
+    fn a_slack_unit_has_no_sensitivity() {
+        let u = unit(CurveSet::Thesis, 0.0, false, true, 0.12, 0.25);
+        let s = u.equilibrium(0.2, 1.0).unwrap();
+        let d = u.force_derivatives(0.2, 1.0, &s, -u.max_isometric_force / 0.12);
+        assert_eq!((d.optimal_fiber_length, d.tendon_slack_length), (0.0, 0.0));
+    }
+}
