@@ -10,7 +10,8 @@ use super::ExerciseResult;
 use crate::model::{Model, Strength};
 use crate::muscle::{ForceDerivatives, Unit};
 
-/// ∂F_e/∂Lom and ∂F_e/∂Lst per muscle (N/m), in the model's muscle order.
+/// ∂F_e/∂Lom and ∂F_e/∂Lst per muscle (N/m), in the model's muscle order, with each muscle's
+/// own ∂l̃/∂Lom, ∂l̃/∂Lst at the posture (the posture held).
 pub fn force_gradient(model: &Model, result: &ExerciseResult) -> Vec<ForceDerivatives> {
     model
         .muscles
@@ -26,6 +27,7 @@ pub fn force_gradient(model: &Model, result: &ExerciseResult) -> Vec<ForceDeriva
             ForceDerivatives {
                 optimal_fiber_length: at.gain * d.optimal_fiber_length,
                 tendon_slack_length: at.gain * d.tendon_slack_length,
+                ..d
             }
         })
         .collect()

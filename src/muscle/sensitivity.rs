@@ -11,11 +11,13 @@
 
 use super::equilibrium::{State, Unit};
 
-/// ∂F/∂Lom and ∂F/∂Lst of the tendon force, N/m.
+/// ∂F/∂Lom and ∂F/∂Lst of the tendon force, N/m, and of the normalised fibre length, 1/m.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ForceDerivatives {
     pub optimal_fiber_length: f64,
     pub tendon_slack_length: f64,
+    pub fiber_per_optimal_fiber_length: f64,
+    pub fiber_per_tendon_slack_length: f64,
 }
 
 impl Unit {
@@ -30,10 +32,13 @@ impl Unit {
         dfom_dlom: f64,
     ) -> ForceDerivatives {
         if state.slack {
-            // No force on either side of the (measure-zero) onset of tension.
+            // Slack means L_mt ≤ Lst: no force and no fibre length, on both sides of any small
+            // move (the onset of tension is measure-zero).
             return ForceDerivatives {
                 optimal_fiber_length: 0.0,
                 tendon_slack_length: 0.0,
+                fiber_per_optimal_fiber_length: 0.0,
+                fiber_per_tendon_slack_length: 0.0,
             };
         }
         let lom = self.optimal_fiber_length;
@@ -59,6 +64,8 @@ impl Unit {
             return ForceDerivatives {
                 optimal_fiber_length: dfom_dlom * along * cos + fom * dfibre * dl_dlom,
                 tendon_slack_length: fom * dfibre * dl_dlst,
+                fiber_per_optimal_fiber_length: dl_dlom,
+                fiber_per_tendon_slack_length: dl_dlst,
             };
         }
         let strain = state.tendon_strain;
@@ -73,6 +80,8 @@ impl Unit {
         ForceDerivatives {
             optimal_fiber_length: dfom_dlom * ft + fom * dft * (de_dl * dl(de_dlom) + de_dlom),
             tendon_slack_length: fom * dft * (de_dl * dl(de_dlst) + de_dlst),
+            fiber_per_optimal_fiber_length: dl(de_dlom),
+            fiber_per_tendon_slack_length: dl(de_dlst),
         }
     }
 }
@@ -139,6 +148,23 @@ mod tests {
                                 let h = 1e-7;
                                 let fd_lom = (f(lom + h, lst) - f(lom - h, lst)) / (2.0 * h);
                                 let fd_lst = (f(lom, lst + h) - f(lom, lst - h)) / (2.0 * h);
+                                let l = |lom: f64, lst: f64| {
+                                    unit(set, pen, rigid, by_volume, lom, lst)
+                                        .equilibrium(mtl, a)
+                                        .unwrap()
+                                        .normalized_fiber_length
+                                };
+                                let fdl_lom = (l(lom + h, lst) - l(lom - h, lst)) / (2.0 * h);
+                                let fdl_lst = (l(lom, lst + h) - l(lom, lst - h)) / (2.0 * h);
+                                for (what, analytic, fd) in [
+                                    ("l̃/Lom", d.fiber_per_optimal_fiber_length, fdl_lom),
+                                    ("l̃/Lst", d.fiber_per_tendon_slack_length, fdl_lst),
+                                ] {
+                                    assert!(
+                                        (analytic - fd).abs() <= 1e-6 / lom,
+                                        "{set:?} pen {pen} rigid {rigid} mtl {mtl} a {a} {what}: {analytic} vs {fd}"
+                                    );
+                                }
                                 let scale = u.max_isometric_force / lom;
                                 for (what, analytic, fd) in [
                                     ("Lom", d.optimal_fiber_length, fd_lom),
@@ -166,5 +192,12 @@ mod tests {
         let s = u.equilibrium(0.2, 1.0).unwrap();
         let d = u.force_derivatives(0.2, 1.0, &s, -u.max_isometric_force / 0.12);
         assert_eq!((d.optimal_fiber_length, d.tendon_slack_length), (0.0, 0.0));
+        assert_eq!(
+            (
+                d.fiber_per_optimal_fiber_length,
+                d.fiber_per_tendon_slack_length
+            ),
+            (0.0, 0.0)
+        );
     }
 }
