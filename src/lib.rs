@@ -7,6 +7,7 @@ pub mod diagnostic;
 pub mod dynamics;
 pub mod exercise;
 pub mod export;
+pub mod fit;
 pub mod format;
 pub mod import;
 pub mod inspect;
