@@ -48,9 +48,6 @@ fn the_all_12_fit_lowers_the_error_and_its_model_reproduces_it() {
         assert!(*x >= v.min && *x <= v.max, "{v:?}: {x}");
     }
     assert!(after < before);
-    // Deterministic: the same fit again ends at the same values, bit for bit.
-    let g = fit(&m, &t, &all, false, Settings::default()).unwrap();
-    assert_eq!(g.outcome, f.outcome);
     // The fitted model simulated afresh gives the fit's forces.
     let again = Simulation::run(&f.model, &t, false).unwrap();
     for (a, b) in again.exercises.iter().zip(&f.fitted.exercises) {

@@ -1,5 +1,6 @@
 //! Subcommands. Exit codes: 0 success, 1 the input is invalid or the job failed, 2 usage or I/O.
 
+mod fit;
 mod import;
 mod inspect;
 mod schema;
@@ -29,6 +30,9 @@ enum Command {
     Import(import::Args),
     /// Simulate the target exercises: maximal-force postures, activations, forces.
     Simulate(simulate::Args),
+    /// Fit every muscle's Lom and Lst to the measured strengths; write the model back with only
+    /// those numbers changed.
+    Fit(fit::Args),
 }
 
 /// Output format of commands that print results.
@@ -45,6 +49,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Inspect(a) => inspect::run(a),
         Command::Import(a) => import::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Fit(a) => fit::run(a),
     }
 }
 

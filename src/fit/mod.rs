@@ -4,6 +4,7 @@
 
 pub mod bounded_lm;
 pub mod objective;
+pub mod selection;
 
 use crate::format::targets::Target;
 use crate::model::Model;
@@ -16,6 +17,8 @@ use objective::{Variable, residuals, set, values, variables};
 pub struct Fit {
     pub model: Model,
     pub variables: Vec<Variable>,
+    /// Indices of the fitted exercises among the simulation's.
+    pub fitted_exercises: Vec<usize>,
     pub initial: Simulation,
     pub fitted: Simulation,
     pub outcome: Outcome,
@@ -37,6 +40,7 @@ pub fn fit(
     let fitted_targets: Vec<Target> = fitted.iter().map(|&i| targets[i].clone()).collect();
     let all: Vec<usize> = (0..fitted_targets.len()).collect();
     let mut work = model.clone();
+    let fitted_exercises = fitted.to_vec();
     let outcome = minimize(&x0, &lo, &hi, settings, |x| {
         set(&mut work, &vars, x);
         let s = Simulation::run(&work, &fitted_targets, gravity).ok()?;
@@ -47,6 +51,7 @@ pub fn fit(
     Ok(Fit {
         model: work,
         variables: vars,
+        fitted_exercises,
         initial,
         fitted,
         outcome,

@@ -1,3 +1,5 @@
-//! Results for people and scripts: the simulation's JSON, CSV and thesis-format tables.
+//! Results for people and scripts: the simulation's and the fit's JSON, CSV and thesis-format
+//! tables.
 
+pub mod fit;
 pub mod simulation;

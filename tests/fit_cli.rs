@@ -1,0 +1,166 @@
+//! `model-tool fit` on the default model: the write-back changes only the fitted numbers, the
+//! written model validates and reproduces the reported forces, the same command gives the same
+//! bytes, and bad requests write nothing.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+fn tool(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_model-tool"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+fn root(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// A scratch directory holding a copy of the default model.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("model-tool-fit-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(root("models/shoulder_girdle.xml"), dir.join("girdle.xml")).unwrap();
+    dir
+}
+
+const TARGETS: &str = "models/targets/garner_shim_male.csv";
+
+/// One all-12 fit with JSON output: (stdout, the written model's text, its path).
+fn fitted() -> &'static (String, String, PathBuf) {
+    static F: OnceLock<(String, String, PathBuf)> = OnceLock::new();
+    F.get_or_init(|| {
+        let dir = scratch("main");
+        let model = dir.join("girdle.xml");
+        let out = tool(&["fit", model.to_str().unwrap(), TARGETS, "--format", "json"]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let written = dir.join("girdle.fitted.xml");
+        let text = std::fs::read_to_string(&written).unwrap();
+        (String::from_utf8(out.stdout).unwrap(), text, written)
+    })
+}
+
+#[test]
+fn the_written_model_differs_only_in_the_fitted_numbers_and_validates() {
+    let (_, text, written) = fitted();
+    let input = std::fs::read_to_string(root("models/shoulder_girdle.xml")).unwrap();
+    let (a, b): (Vec<&str>, Vec<&str>) = (input.lines().collect(), text.lines().collect());
+    assert_eq!(a.len(), b.len());
+    let changed: Vec<(&str, &str)> = a
+        .iter()
+        .zip(&b)
+        .filter(|(x, y)| x != y)
+        .map(|(x, y)| (*x, *y))
+        .collect();
+    assert_eq!(changed.len(), 38, "one line per Lom and Lst");
+    for (x, y) in &changed {
+        let tag = |l: &str| l.trim().split('>').next().unwrap().to_string();
+        assert_eq!(tag(x), tag(y), "only the element text changes");
+        assert!(
+            x.contains("<optimal_fiber_length") || x.contains("<tendon_slack_length"),
+            "{x}"
+        );
+    }
+    let out = tool(&["validate", written.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
+#[test]
+fn simulate_on_the_written_model_reproduces_the_reported_forces() {
+    let (json, _, written) = fitted();
+    let fit: serde_json::Value = serde_json::from_str(json).unwrap();
+    let out = tool(&[
+        "simulate",
+        written.to_str().unwrap(),
+        TARGETS,
+        "--format",
+        "json",
+    ]);
+    assert!(out.status.success());
+    let sim: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let exercises = fit["exercises"].as_array().unwrap();
+    assert_eq!(exercises.len(), 12);
+    for (a, b) in exercises.iter().zip(sim["exercises"].as_array().unwrap()) {
+        let (fa, fb) = (
+            a["force_n"].as_f64().unwrap(),
+            b["force_n"].as_f64().unwrap(),
+        );
+        assert!(
+            (fa - fb).abs() <= 1e-6 * fa.abs(),
+            "{}: {fa} vs {fb}",
+            a["name"]
+        );
+    }
+    // The fit's own fields.
+    assert!(
+        fit["initial_total_abs_error_pct"].as_f64().unwrap()
+            > fit["total_abs_error_pct"].as_f64().unwrap()
+    );
+    assert!(fit["converged"].as_bool().unwrap());
+    let params = fit["parameters"].as_array().unwrap();
+    assert_eq!(params.len(), 19);
+    for p in params {
+        let lom = &p["optimal_fiber_length_m"];
+        let x = lom["fitted"].as_f64().unwrap();
+        assert!(x >= lom["min"].as_f64().unwrap() && x <= lom["max"].as_f64().unwrap());
+    }
+}
+
+#[test]
+fn the_same_fit_twice_gives_the_same_bytes() {
+    let (json, text, _) = fitted();
+    let dir = scratch("again");
+    let model = dir.join("girdle.xml");
+    let out = tool(&["fit", model.to_str().unwrap(), TARGETS, "--format", "json"]);
+    assert!(out.status.success());
+    let again = std::fs::read_to_string(dir.join("girdle.fitted.xml")).unwrap();
+    assert!(again == *text, "the written models differ");
+    // stdout names no paths, so it is byte-identical too.
+    assert!(
+        String::from_utf8(out.stdout).unwrap() == *json,
+        "the reports differ"
+    );
+}
+
+#[test]
+fn bad_requests_write_nothing() {
+    let dir = scratch("bad");
+    let model = dir.join("girdle.xml");
+    let m = model.to_str().unwrap();
+    let out = tool(&["fit", m, TARGETS, "--exercises", "elev_*,prot_*"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("'prot_*' matches no exercise"), "{err}");
+    let out = tool(&["fit", m, TARGETS, "--in-place", "-o", "x.xml"]);
+    assert_eq!(out.status.code(), Some(2));
+    // A target for a protocol the model lacks.
+    let bad = dir.join("targets.csv");
+    std::fs::write(
+        &bad,
+        "exercise,protocol,force_n,elevation_rad,protraction_rad\nabd,abduction,500,0,0\n",
+    )
+    .unwrap();
+    let out = tool(&["fit", m, bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("abduction"));
+    let listed: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(listed.len(), 2, "{listed:?}");
+    assert_eq!(
+        std::fs::read(&model).unwrap(),
+        std::fs::read(root("models/shoulder_girdle.xml")).unwrap()
+    );
+}
