@@ -3,24 +3,13 @@
 
 mod common;
 
-use model_tool::diagnostic::{Diagnostics, SourceFile};
 use model_tool::fit::bounded_lm::Settings;
 use model_tool::fit::fit;
-use model_tool::format::targets::{Target, read_targets};
-use model_tool::model::Model;
+use model_tool::format::targets::Target;
 use model_tool::report::simulation::Simulation;
 
-fn targets(m: &Model) -> Vec<Target> {
-    let path = "models/targets/garner_shim_male.csv";
-    let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
-        .unwrap();
-    let protocols: Vec<&str> = m.protocols.iter().map(|p| p.name.as_str()).collect();
-    read_targets(
-        &SourceFile::new(path, text),
-        &protocols,
-        &mut Diagnostics::default(),
-    )
-    .unwrap()
+fn targets(m: &model_tool::model::Model) -> Vec<Target> {
+    common::garner_shim_targets(m)
 }
 
 #[test]

@@ -4,23 +4,13 @@
 
 mod common;
 
-use model_tool::diagnostic::{Diagnostics, SourceFile};
 use model_tool::exercise::Simulator;
 use model_tool::exercise::gradient::force_gradient;
-use model_tool::format::targets::{Target, read_targets};
+use model_tool::format::targets::Target;
 use model_tool::model::Model;
 
-fn targets(m: &Model) -> Vec<Target> {
-    let path = "models/targets/garner_shim_male.csv";
-    let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
-        .unwrap();
-    let protocols: Vec<&str> = m.protocols.iter().map(|p| p.name.as_str()).collect();
-    read_targets(
-        &SourceFile::new(path, text),
-        &protocols,
-        &mut Diagnostics::default(),
-    )
-    .unwrap()
+fn targets(m: &model_tool::model::Model) -> Vec<Target> {
+    common::garner_shim_targets(m)
 }
 
 fn max_force(m: &Model, target: &Target) -> f64 {

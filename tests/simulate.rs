@@ -13,16 +13,7 @@ use model_tool::report::simulation::{Simulation, error_pct, to_json_value, to_ta
 use std::sync::OnceLock;
 
 fn targets(m: &model_tool::model::Model) -> Vec<Target> {
-    let path = "models/targets/garner_shim_male.csv";
-    let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
-        .unwrap();
-    let protocols: Vec<&str> = m.protocols.iter().map(|p| p.name.as_str()).collect();
-    read_targets(
-        &SourceFile::new(path, text),
-        &protocols,
-        &mut Diagnostics::default(),
-    )
-    .unwrap()
+    common::garner_shim_targets(m)
 }
 
 fn simulated() -> &'static (model_tool::model::Model, Simulation) {

@@ -83,3 +83,18 @@ impl Rng {
         lo + (hi - lo) * self.next_f64()
     }
 }
+
+/// The Garner & Shim targets of `models/targets/garner_shim_male.csv`, for `m`'s protocols.
+pub fn garner_shim_targets(m: &Model) -> Vec<model_tool::format::targets::Target> {
+    use model_tool::diagnostic::{Diagnostics, SourceFile};
+    let path = "models/targets/garner_shim_male.csv";
+    let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+        .unwrap();
+    let protocols: Vec<&str> = m.protocols.iter().map(|p| p.name.as_str()).collect();
+    model_tool::format::targets::read_targets(
+        &SourceFile::new(path, text),
+        &protocols,
+        &mut Diagnostics::default(),
+    )
+    .unwrap()
+}
