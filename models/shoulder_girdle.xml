@@ -144,7 +144,7 @@
     </Muscle>
     <Muscle name="rmjt2">
       <Origin body="thorax" location="-0.0011 0.04115 0.12015"/>
-      <Cylinder body="thorax" location="0.064 -0.001 0.044" orientation="-1.5707963267948966 0 0" radius="0.082" length="0.3" wrap="right"/>
+      <Cylinder body="thorax" location="0.06 -0.001 0.034" orientation="-1.5707963267948966 0 0" radius="0.092" length="0.3" wrap="right"/>
       <Insertion body="scapula" location="-0.126795 -0.077915 -0.005515"/>
       <optimal_fiber_length min="0.043675" max="0.6988">0.1747</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0067</tendon_slack_length>
@@ -152,7 +152,7 @@
     </Muscle>
     <Muscle name="rmjt3">
       <Origin body="thorax" location="-0.00115 -0.0066 0.13985"/>
-      <Cylinder body="thorax" location="0.052 -0.034 0.038" orientation="-1.5707963267948966 0 0" radius="0.098" length="0.3" wrap="right"/>
+      <Cylinder body="thorax" location="0.056 -0.034 0.04" orientation="-1.5707963267948966 0 0" radius="0.094" length="0.3" wrap="right"/>
       <Insertion body="scapula" location="-0.126485 -0.098575 -0.0061"/>
       <optimal_fiber_length min="0.045825" max="0.7332">0.1833</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0024</tendon_slack_length>

@@ -247,16 +247,22 @@ impl<'a> Simulator<'a> {
                 seed = q;
             }
         }
-        let Some(best) = (0..FAMILY_SAMPLES)
-            .filter(|&k| solved[k].is_some())
-            .max_by(|&a, &b| {
-                solved[a]
-                    .as_ref()
-                    .unwrap()
-                    .1
-                    .total_cmp(&solved[b].as_ref().unwrap().1)
+        // Every local maximum of the samples (an infeasible neighbour counts as lower) is
+        // refined, and the best refined one taken: refining only the best sample made the
+        // maximal force jump when two peaks' samples swapped order (docs/fit.md).
+        let force_of = |k: usize| solved[k].as_ref().map(|r| r.1);
+        let candidates: Vec<usize> = (0..FAMILY_SAMPLES)
+            .filter(|&k| {
+                let Some(f) = force_of(k) else { return false };
+                let lower = |j: Option<usize>| {
+                    j.filter(|&j| j < FAMILY_SAMPLES)
+                        .and_then(force_of)
+                        .is_none_or(|g| g <= f)
+                };
+                lower(k.checked_sub(1)) && lower(Some(k + 1))
             })
-        else {
+            .collect();
+        if candidates.is_empty() {
             return Err(ExerciseError::Posture {
                 exercise: exercise.into(),
                 source: PostureError::Unreachable {
@@ -265,109 +271,120 @@ impl<'a> Simulator<'a> {
                     detail: reasons.first().cloned().unwrap_or_default(),
                 },
             });
-        };
-        // Refine between the neighbours (golden section), keeping to feasible postures; where a
-        // neighbour is infeasible, the family's end between it and the best sample bounds the
-        // search instead (found by bisection), since the optimum often sits there.
-        let (mut q_best, mut f_best) = solved[best].clone().unwrap();
-        let eval = |x: f64, seed: &[f64]| -> Option<(Vec<f64>, f64)> {
-            let mut q = seed.to_vec();
-            q[fam] = x;
-            posture.solve(&mut q).ok()?;
-            Some((q.clone(), self.force_at(exercise, protocol, &q).ok()?.0))
-        };
-        let end_toward = |outside: f64| -> f64 {
-            let (mut inside, mut outside) = (grid[best], outside);
-            for _ in 0..30 {
-                let mid = 0.5 * (inside + outside);
-                if eval(mid, &solved[best].as_ref().unwrap().0).is_some() {
-                    inside = mid
-                } else {
-                    outside = mid
-                }
-            }
-            inside
-        };
-        let neighbour = |k: Option<usize>| k.and_then(|k| solved.get(k).cloned().flatten());
-        let left = neighbour(best.checked_sub(1));
-        let right = neighbour(Some(best + 1));
-        let mut a = match (&left, best.checked_sub(1)) {
-            (Some((q, _)), _) => q[fam],
-            (None, Some(k)) => end_toward(grid[k]),
-            (None, None) => grid[best],
-        };
-        let mut b = match (&right, grid.get(best + 1)) {
-            (Some((q, _)), _) => q[fam],
-            (None, Some(&x)) => end_toward(x),
-            (None, None) => grid[best],
-        };
-        for x in [a, b] {
-            if let Some(r) = eval(x, &q_best)
-                && r.1 > f_best
-            {
-                (q_best, f_best) = r;
-            }
         }
-        // Golden section: one new evaluation per step.
-        let ratio = 0.5 * (5f64.sqrt() - 1.0);
-        let score = |r: &Option<(Vec<f64>, f64)>| r.as_ref().map_or(f64::NEG_INFINITY, |r| r.1);
-        let mut x1 = b - ratio * (b - a);
-        let mut x2 = a + ratio * (b - a);
-        let mut r1 = eval(x1, &q_best);
-        let mut r2 = eval(x2, &q_best);
-        while b - a > 1e-6 {
-            for r in [&r1, &r2].into_iter().flatten() {
-                if r.1 > f_best {
-                    (q_best, f_best) = r.clone();
-                }
-            }
-            if score(&r1) >= score(&r2) {
-                b = x2;
-                x2 = x1;
-                r2 = r1;
-                x1 = b - ratio * (b - a);
-                r1 = eval(x1, &q_best);
-            } else {
-                a = x1;
-                x1 = x2;
-                r1 = r2;
-                x2 = a + ratio * (b - a);
-                r2 = eval(x2, &q_best);
-            }
-        }
-        for r in [r1, r2].into_iter().flatten() {
-            if r.1 > f_best {
-                (q_best, f_best) = r;
-            }
-        }
-        // At a limit: the family's own range ends there, or the family ends (a coordinate
-        // reaches its range, or no posture exists) within 1e-6 rad of the optimum.
-        let ends = |x: f64| (x - q_best[fam]).abs() < 1e-6;
-        let at_limit = if (q_best[fam] - lo).abs() < 1e-9 || (q_best[fam] - hi).abs() < 1e-9 {
-            Some(format!(
-                "{} at the end of its range",
-                m.coordinates[fam].name
-            ))
-        } else if (left.is_none() && ends(a)) || (right.is_none() && ends(b)) {
-            let mut q = q_best.clone();
-            q[fam] += if left.is_none() && ends(a) {
-                -1e-5
-            } else {
-                1e-5
+        let refine = |best: usize| -> (Vec<f64>, f64, Option<String>) {
+            // Refine between the neighbours (golden section), keeping to feasible postures; where a
+            // neighbour is infeasible, the family's end between it and the best sample bounds the
+            // search instead (found by bisection), since the optimum often sits there.
+            let (mut q_best, mut f_best) = solved[best].clone().unwrap();
+            let eval = |x: f64, seed: &[f64]| -> Option<(Vec<f64>, f64)> {
+                let mut q = seed.to_vec();
+                q[fam] = x;
+                posture.solve(&mut q).ok()?;
+                Some((q.clone(), self.force_at(exercise, protocol, &q).ok()?.0))
             };
-            Some(match posture.solve(&mut q) {
-                Err(reason) => format!(
-                    "the posture family ends here ({} = {:.4}): {reason}",
-                    m.coordinates[fam].name, q_best[fam]
-                ),
-                Ok(()) => format!(
-                    "the posture family ends near {} = {:.4}",
-                    m.coordinates[fam].name, q_best[fam]
-                ),
-            })
-        } else {
-            None
+            let end_toward = |outside: f64| -> f64 {
+                let (mut inside, mut outside) = (grid[best], outside);
+                for _ in 0..30 {
+                    let mid = 0.5 * (inside + outside);
+                    if eval(mid, &solved[best].as_ref().unwrap().0).is_some() {
+                        inside = mid
+                    } else {
+                        outside = mid
+                    }
+                }
+                inside
+            };
+            let neighbour = |k: Option<usize>| k.and_then(|k| solved.get(k).cloned().flatten());
+            let left = neighbour(best.checked_sub(1));
+            let right = neighbour(Some(best + 1));
+            let mut a = match (&left, best.checked_sub(1)) {
+                (Some((q, _)), _) => q[fam],
+                (None, Some(k)) => end_toward(grid[k]),
+                (None, None) => grid[best],
+            };
+            let mut b = match (&right, grid.get(best + 1)) {
+                (Some((q, _)), _) => q[fam],
+                (None, Some(&x)) => end_toward(x),
+                (None, None) => grid[best],
+            };
+            for x in [a, b] {
+                if let Some(r) = eval(x, &q_best)
+                    && r.1 > f_best
+                {
+                    (q_best, f_best) = r;
+                }
+            }
+            // Golden section: one new evaluation per step.
+            let ratio = 0.5 * (5f64.sqrt() - 1.0);
+            let score = |r: &Option<(Vec<f64>, f64)>| r.as_ref().map_or(f64::NEG_INFINITY, |r| r.1);
+            let mut x1 = b - ratio * (b - a);
+            let mut x2 = a + ratio * (b - a);
+            let mut r1 = eval(x1, &q_best);
+            let mut r2 = eval(x2, &q_best);
+            while b - a > 1e-6 {
+                for r in [&r1, &r2].into_iter().flatten() {
+                    if r.1 > f_best {
+                        (q_best, f_best) = r.clone();
+                    }
+                }
+                if score(&r1) >= score(&r2) {
+                    b = x2;
+                    x2 = x1;
+                    r2 = r1;
+                    x1 = b - ratio * (b - a);
+                    r1 = eval(x1, &q_best);
+                } else {
+                    a = x1;
+                    x1 = x2;
+                    r1 = r2;
+                    x2 = a + ratio * (b - a);
+                    r2 = eval(x2, &q_best);
+                }
+            }
+            for r in [r1, r2].into_iter().flatten() {
+                if r.1 > f_best {
+                    (q_best, f_best) = r;
+                }
+            }
+            // At a limit: the family's own range ends there, or the family ends (a coordinate
+            // reaches its range, or no posture exists) within 1e-6 rad of the optimum.
+            let ends = |x: f64| (x - q_best[fam]).abs() < 1e-6;
+            let at_limit = if (q_best[fam] - lo).abs() < 1e-9 || (q_best[fam] - hi).abs() < 1e-9 {
+                Some(format!(
+                    "{} at the end of its range",
+                    m.coordinates[fam].name
+                ))
+            } else if (left.is_none() && ends(a)) || (right.is_none() && ends(b)) {
+                let mut q = q_best.clone();
+                q[fam] += if left.is_none() && ends(a) {
+                    -1e-5
+                } else {
+                    1e-5
+                };
+                Some(match posture.solve(&mut q) {
+                    Err(reason) => format!(
+                        "the posture family ends here ({} = {:.4}): {reason}",
+                        m.coordinates[fam].name, q_best[fam]
+                    ),
+                    Ok(()) => format!(
+                        "the posture family ends near {} = {:.4}",
+                        m.coordinates[fam].name, q_best[fam]
+                    ),
+                })
+            } else {
+                None
+            };
+            (q_best, f_best, at_limit)
         };
+        let mut refined: Option<(Vec<f64>, f64, Option<String>)> = None;
+        for &k in &candidates {
+            let r = refine(k);
+            if refined.as_ref().is_none_or(|b| r.1 > b.1) {
+                refined = Some(r);
+            }
+        }
+        let (q_best, _, at_limit) = refined.expect("at least one candidate");
         let (force, muscles) = self.force_at(exercise, protocol, &q_best)?;
         let mut frames = Frames::new(m);
         frames.update(m, &q_best);

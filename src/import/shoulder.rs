@@ -269,7 +269,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1747,
         lst: 0.0067,
         fom: 136.5,
-        wrap: Wrap::Thorax(chest([0.064, -0.001, 0.044], 0.082, WrapSense::Right)),
+        wrap: Wrap::Thorax(chest([0.060, -0.001, 0.034], 0.092, WrapSense::Right)),
     },
     Bundle {
         name: "rmjt3",
@@ -277,7 +277,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1833,
         lst: 0.0024,
         fom: 81.9,
-        wrap: Wrap::Thorax(chest([0.052, -0.034, 0.038], 0.098, WrapSense::Right)),
+        wrap: Wrap::Thorax(chest([0.056, -0.034, 0.040], 0.094, WrapSense::Right)),
     },
     Bundle {
         name: "pmn",
