@@ -62,6 +62,23 @@ pub enum EquilibriumError {
     BadLength(f64),
 }
 
+/// The residual of the equilibrium at one fibre length and its partial derivatives.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Partials {
+    /// f_T − fibre force along the tendon, Fom units.
+    pub residual: f64,
+    /// d residual / d l̃ (the musculotendon length and the parameters held).
+    pub slope: f64,
+    /// f_T and df_T/dε.
+    pub tendon: (f64, f64),
+    /// The fibre's projection on the tendon, m, and its derivative in l̃.
+    pub projection: f64,
+    pub dprojection: f64,
+    /// (a f_L + f_P)·cos α, Fom units, and its derivative in l̃.
+    pub fibre: f64,
+    pub dfibre: f64,
+}
+
 const TOLERANCE: f64 = 1e-12;
 const MAX_ITERATIONS: u32 = 100;
 
@@ -71,8 +88,9 @@ impl Unit {
     }
 
     /// The state with the fibre at normalised length `l` (given a tendon strain from the
-    /// geometry), and the residual f_T − fibre force (Fom units) with its derivative in l.
-    fn evaluate(&self, mtl: f64, l: f64, activation: f64) -> (State, f64, f64) {
+    /// geometry), and the residual f_T − fibre force (Fom units) with the partial derivatives
+    /// the solve and the parameter sensitivities need.
+    pub(super) fn evaluate(&self, mtl: f64, l: f64, activation: f64) -> (State, Partials) {
         let lom = self.optimal_fiber_length;
         let h = self.thickness();
         let fiber = l * lom;
@@ -84,7 +102,7 @@ impl Unit {
         let (fl, dfl) = self.curves.active(l);
         let (fp, dfp) = self.curves.passive(l);
         let along = activation * fl + fp;
-        // d(proj)/dl = l·Lom²/proj; d(cos)/dl = h²/(l² Lom proj)·… written via proj and fiber.
+        // d(proj)/dl = l·Lom²/proj; d(cos)/dl = h²/(l² Lom proj).
         let dproj = if proj > 0.0 {
             l * lom * lom / proj
         } else {
@@ -95,9 +113,7 @@ impl Unit {
         } else {
             0.0
         };
-        let residual = ft - along * cos;
-        let slope = -dft * dproj / self.tendon_slack_length
-            - ((activation * dfl + dfp) * cos + along * dcos);
+        let dfibre = (activation * dfl + dfp) * cos + along * dcos;
         let fom = self.max_isometric_force;
         let state = State {
             fiber_length: fiber,
@@ -111,7 +127,16 @@ impl Unit {
             slack: false,
             iterations: 0,
         };
-        (state, residual, slope)
+        let partials = Partials {
+            residual: ft - along * cos,
+            slope: -dft * dproj / self.tendon_slack_length - dfibre,
+            tendon: (ft, dft),
+            projection: proj,
+            dprojection: dproj,
+            fibre: along * cos,
+            dfibre,
+        };
+        (state, partials)
     }
 
     /// The slack state: no force, the fibre taking what the slack tendon leaves.
@@ -145,7 +170,7 @@ impl Unit {
         // The fibre length where the tendon is exactly slack: the longest the fibre can be.
         let hi = ((mtl - lst).powi(2) + h * h).sqrt() / lom;
         if self.rigid_tendon {
-            let (mut state, _, _) = self.evaluate(mtl, hi, activation);
+            let (mut state, _) = self.evaluate(mtl, hi, activation);
             state.tendon_length = lst;
             state.tendon_strain = 0.0;
             state.force = state.active_force + state.passive_force;
@@ -159,7 +184,8 @@ impl Unit {
             hi - (self.curves.tendon_strain(activation + 0.01) * lst / lom).min(0.5 * (hi - lo));
         let mut residual = f64::INFINITY;
         for iteration in 1..=MAX_ITERATIONS {
-            let (mut state, r, slope) = self.evaluate(mtl, l, activation);
+            let (mut state, d) = self.evaluate(mtl, l, activation);
+            let (r, slope) = (d.residual, d.slope);
             residual = r;
             if r.abs() <= TOLERANCE {
                 state.iterations = iteration;
@@ -177,7 +203,7 @@ impl Unit {
                 0.5 * (lo + hi)
             };
             if hi - lo <= 1e-15 * hi {
-                let (mut state, _, _) = self.evaluate(mtl, l, activation);
+                let (mut state, _) = self.evaluate(mtl, l, activation);
                 state.iterations = iteration;
                 return Ok(state);
             }

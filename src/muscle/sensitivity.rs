@@ -44,39 +44,27 @@ impl Unit {
         let lom = self.optimal_fiber_length;
         let lst = self.tendon_slack_length;
         let fom = self.max_isometric_force;
-        let s0 = self.pennation_angle.sin();
         let l = state.normalized_fiber_length;
-        let p = (l * l - s0 * s0).max(0.0).sqrt();
-        let cos = if l > 0.0 { p / l } else { 0.0 };
-        let dp = if p > 0.0 { l / p } else { f64::INFINITY };
-        let dcos = if p > 0.0 { s0 * s0 / (l * l * p) } else { 0.0 };
-        let (fl, dfl) = self.curves.active(l);
-        let (fp, dfp) = self.curves.passive(l);
-        let along = activation * fl + fp;
-        let dalong = activation * dfl + dfp;
-        // d(fibre force / Fom)/dl̃ along the tendon.
-        let dfibre = dalong * cos + along * dcos;
+        let (_, d) = self.evaluate(mtl, l, activation);
         if self.rigid_tendon {
             // l̃ = √(((L_mt − Lst)/Lom)² + sin²α₀): the fibre takes what the tendon leaves.
-            let d = mtl - lst;
-            let dl_dlst = -d / (lom * lom * l);
-            let dl_dlom = -d * d / (lom * lom * lom * l);
+            let g = mtl - lst;
+            let dl_dlst = -g / (lom * lom * l);
+            let dl_dlom = -g * g / (lom * lom * lom * l);
             return ForceDerivatives {
-                optimal_fiber_length: dfom_dlom * along * cos + fom * dfibre * dl_dlom,
-                tendon_slack_length: fom * dfibre * dl_dlst,
+                optimal_fiber_length: dfom_dlom * d.fibre + fom * d.dfibre * dl_dlom,
+                tendon_slack_length: fom * d.dfibre * dl_dlst,
                 fiber_per_optimal_fiber_length: dl_dlom,
                 fiber_per_tendon_slack_length: dl_dlst,
             };
         }
-        let strain = state.tendon_strain;
-        let (ft, dft) = self.curves.tendon(strain);
-        // ε as a function of l̃, Lom, Lst.
-        let de_dl = -lom * dp / lst;
-        let de_dlom = -p / lst;
-        let de_dlst = -(1.0 + strain) / lst;
-        // R = f_T(ε) − fibre(l̃).
-        let dr_dl = dft * de_dl - dfibre;
-        let dl = |de_dparam: f64| -(dft * de_dparam) / dr_dl;
+        let (ft, dft) = d.tendon;
+        // ε = (L_mt − proj)/Lst − 1 with proj = Lom·P(l̃).
+        let de_dl = -d.dprojection / lst;
+        let de_dlom = -d.projection / (lom * lst);
+        let de_dlst = -(1.0 + state.tendon_strain) / lst;
+        // R = f_T(ε) − fibre(l̃); d.slope = ∂R/∂l̃.
+        let dl = |de_dparam: f64| -(dft * de_dparam) / d.slope;
         ForceDerivatives {
             optimal_fiber_length: dfom_dlom * ft + fom * dft * (de_dl * dl(de_dlom) + de_dlom),
             tendon_slack_length: fom * dft * (de_dl * dl(de_dlst) + de_dlst),
