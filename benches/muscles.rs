@@ -1,26 +1,17 @@
 //! Fibre–tendon equilibrium of the default model's 19 muscles (issue target ≤ 5 µs; OpenSim 4.6
 //! here: 157–199 µs for one equilibrateMuscles), and `simulate` of the 12 exercises (≤ 50 ms).
 
-use model_tool::diagnostic::{Diagnostics, SourceFile};
 use model_tool::kinematics::{ConstraintSolver, Frames};
-use model_tool::model::Model;
 use model_tool::muscle::Unit;
 use model_tool::path::MusclePaths;
 use model_tool::report::simulation::Simulation;
 
+mod common;
+
+use common::default_model;
+
 fn main() {
     divan::main();
-}
-
-fn default_model() -> Model {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/models/shoulder_girdle.xml"
-    ))
-    .unwrap();
-    model_tool::load_model_text("shoulder_girdle.xml", text)
-        .model
-        .expect("the default model is valid")
 }
 
 #[divan::bench]
@@ -45,18 +36,7 @@ fn equilibrium_19_muscles(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 10)]
 fn simulate_12_exercises(bencher: divan::Bencher) {
     let m = default_model();
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/models/targets/garner_shim_male.csv"
-    ))
-    .unwrap();
-    let protocols: Vec<&str> = m.protocols.iter().map(|p| p.name.as_str()).collect();
-    let targets = model_tool::format::targets::read_targets(
-        &SourceFile::new("t", text),
-        &protocols,
-        &mut Diagnostics::default(),
-    )
-    .unwrap();
+    let targets = common::garner_shim_targets(&m);
     bencher.bench_local(|| {
         Simulation::run(&m, divan::black_box(&targets), false)
             .unwrap()

@@ -10,19 +10,12 @@ use model_tool::kinematics::{ConstraintSolver, Frames};
 use model_tool::model::Model;
 use model_tool::path::MusclePaths;
 
+mod common;
+
+use common::default_model;
+
 fn main() {
     divan::main();
-}
-
-fn default_model() -> Model {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/models/shoulder_girdle.xml"
-    ))
-    .unwrap();
-    model_tool::load_model_text("shoulder_girdle.xml", text)
-        .model
-        .expect("the default model is valid")
 }
 
 fn nineteen_muscles() -> Model {

@@ -37,6 +37,13 @@ fn the_all_12_fit_lowers_the_error_and_its_model_reproduces_it() {
         assert!(*x >= v.min && *x <= v.max, "{v:?}: {x}");
     }
     assert!(after < before);
+    // Tables 5–8 and 10 of the run (the simulate tables that follow them are snapshotted for
+    // the initial model in tests/simulate.rs).
+    let tables = model_tool::report::fit::to_tables(&m, &f);
+    let head = tables.split("\nModel '").next().unwrap();
+    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+        insta::assert_snapshot!("fit_default_all_12", head);
+    });
     // The fitted model simulated afresh gives the fit's forces.
     let again = Simulation::run(&f.model, &t, false).unwrap();
     for (a, b) in again.exercises.iter().zip(&f.fitted.exercises) {
