@@ -13,7 +13,8 @@
 
 use crate::exercise::gradient::force_gradient;
 use crate::format::targets::Target;
-use crate::model::Model;
+use crate::model::{Model, Muscle, Parameter};
+use crate::muscle::ForceDerivatives;
 use crate::report::simulation::Simulation;
 use nalgebra::{DMatrix, DVector};
 
@@ -27,6 +28,30 @@ pub const FREE_FIBRE: (f64, f64) = (0.5, 1.5);
 pub enum Kind {
     OptimalFiberLength,
     TendonSlackLength,
+}
+
+impl Kind {
+    pub fn of(self, m: &Muscle) -> &Parameter {
+        match self {
+            Kind::OptimalFiberLength => &m.optimal_fiber_length,
+            Kind::TendonSlackLength => &m.tendon_slack_length,
+        }
+    }
+
+    fn of_mut(self, m: &mut Muscle) -> &mut Parameter {
+        match self {
+            Kind::OptimalFiberLength => &mut m.optimal_fiber_length,
+            Kind::TendonSlackLength => &mut m.tendon_slack_length,
+        }
+    }
+
+    /// The gradient's entry for this parameter: (∂F/∂p, ∂l̃/∂p).
+    fn derivatives(self, d: &ForceDerivatives) -> (f64, f64) {
+        match self {
+            Kind::OptimalFiberLength => (d.optimal_fiber_length, d.fiber_per_optimal_fiber_length),
+            Kind::TendonSlackLength => (d.tendon_slack_length, d.fiber_per_tendon_slack_length),
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,24 +89,14 @@ pub fn variables(model: &Model) -> Vec<Variable> {
 pub fn values(model: &Model, variables: &[Variable]) -> Vec<f64> {
     variables
         .iter()
-        .map(|v| {
-            let m = &model.muscles[v.muscle];
-            match v.kind {
-                Kind::OptimalFiberLength => m.optimal_fiber_length.value,
-                Kind::TendonSlackLength => m.tendon_slack_length.value,
-            }
-        })
+        .map(|v| v.kind.of(&model.muscles[v.muscle]).value)
         .collect()
 }
 
 /// Writes `x` into `model`.
 pub fn set(model: &mut Model, variables: &[Variable], x: &[f64]) {
     for (v, &value) in variables.iter().zip(x) {
-        let m = &mut model.muscles[v.muscle];
-        match v.kind {
-            Kind::OptimalFiberLength => m.optimal_fiber_length.value = value,
-            Kind::TendonSlackLength => m.tendon_slack_length.value = value,
-        }
+        v.kind.of_mut(&mut model.muscles[v.muscle]).value = value;
     }
 }
 
@@ -104,11 +119,7 @@ pub fn residuals(
         let gradient = force_gradient(model, result);
         r[k] = w * (result.force - target.force);
         for (c, v) in variables.iter().enumerate() {
-            let d = &gradient[v.muscle];
-            j[(k, c)] = w * match v.kind {
-                Kind::OptimalFiberLength => d.optimal_fiber_length,
-                Kind::TendonSlackLength => d.tendon_slack_length,
-            };
+            j[(k, c)] = w * v.kind.derivatives(&gradient[v.muscle]).0;
         }
         for (i, at) in result.muscles.iter().enumerate() {
             let row = fitted.len() + k * muscles + i;
@@ -120,11 +131,7 @@ pub fn residuals(
             r[row] = PENALTY * excess;
             for (c, v) in variables.iter().enumerate() {
                 if v.muscle == i {
-                    j[(row, c)] = PENALTY
-                        * match v.kind {
-                            Kind::OptimalFiberLength => gradient[i].fiber_per_optimal_fiber_length,
-                            Kind::TendonSlackLength => gradient[i].fiber_per_tendon_slack_length,
-                        };
+                    j[(row, c)] = PENALTY * v.kind.derivatives(&gradient[i]).1;
                 }
             }
         }

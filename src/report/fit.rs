@@ -31,14 +31,11 @@ pub fn to_json_value(initial_model: &Model, f: &Fit) -> serde_json::Value {
                     continue;
                 }
                 bound |= at_bound(*x, var.min, var.max);
-                let (key, init) = match var.kind {
-                    Kind::OptimalFiberLength => {
-                        ("optimal_fiber_length_m", initial.optimal_fiber_length.value)
-                    }
-                    Kind::TendonSlackLength => {
-                        ("tendon_slack_length_m", initial.tendon_slack_length.value)
-                    }
+                let key = match var.kind {
+                    Kind::OptimalFiberLength => "optimal_fiber_length_m",
+                    Kind::TendonSlackLength => "tendon_slack_length_m",
                 };
+                let init = var.kind.of(initial).value;
                 entry[key] = serde_json::json!({
                     "initial": init, "fitted": x, "min": var.min, "max": var.max
                 });
