@@ -111,6 +111,51 @@ fn continuous(model: &Model, chains: &Chains, m: &Muscle) -> bool {
     true
 }
 
+/// The best score and path so far: (worst excess beyond CLEAR, total length), compared
+/// lexicographically.
+type Best = Option<((f64, f64), Muscle)>;
+
+/// Scores `candidates` (paths whose attachments clear the obstacle) and keeps in `best` the
+/// best-scoring one whose length is continuous, if it beats what `best` holds.
+fn pick(
+    model: &Model,
+    chains: &Chains,
+    poses: &[(String, Frames)],
+    candidates: Vec<Muscle>,
+    best: &mut Best,
+) {
+    let mut found: Vec<((f64, f64), Muscle)> = candidates
+        .into_iter()
+        .map(|m| {
+            let (w, _, total) = worst(model, chains, poses, &m, 0.02);
+            (((w - CLEAR).max(0.0), total), m)
+        })
+        .collect();
+    found.sort_by(|a, b| a.0.partial_cmp(&b.0).expect("finite scores"));
+    if std::env::var_os("TUNE_DEBUG").is_some() {
+        let clear: Vec<_> = found.iter().filter(|f| f.0.0 == 0.0).collect();
+        let smooth = clear
+            .iter()
+            .filter(|f| continuous(model, chains, &f.1))
+            .count();
+        eprintln!(
+            "{} candidates, {} clear, {} of those continuous",
+            found.len(),
+            clear.len(),
+            smooth
+        );
+    }
+    for (score, m) in found {
+        if best.as_ref().is_some_and(|b| b.0 <= score) {
+            break;
+        }
+        if continuous(model, chains, &m) {
+            *best = Some((score, m));
+            break;
+        }
+    }
+}
+
 fn place(
     model: &Model,
     chains: &Chains,
@@ -143,62 +188,34 @@ fn place(
             })
         })
     };
-    // Scores (worst excess beyond CLEAR, total length) compare lexicographically.
-    let mut best: Option<((f64, f64), CylinderObstacle)> = None;
-    let search = |best: &mut Option<((f64, f64), CylinderObstacle)>,
-                  xs: Vec<f64>,
-                  zs: Vec<f64>,
-                  rs: Vec<f64>| {
-        let mut found: Vec<((f64, f64), CylinderObstacle)> = Vec::new();
+    let mut best: Best = None;
+    let search = |best: &mut Best, xs: Vec<f64>, zs: Vec<f64>, rs: Vec<f64>| {
+        let mut candidates = Vec::new();
         for &x in &xs {
             for &z in &zs {
                 for &r in &rs {
                     for sense in [1.0, -1.0] {
                         let c = cylinder(x, z, r, sense);
-                        if !ends_clear(&c) {
-                            continue;
+                        if ends_clear(&c) {
+                            candidates.push(with(base, thorax, c));
                         }
-                        let (w, _, total) =
-                            worst(model, chains, poses, &with(base, thorax, c.clone()), 0.02);
-                        found.push((((w - CLEAR).max(0.0), total), c));
                     }
                 }
             }
         }
-        found.sort_by(|a, b| a.0.partial_cmp(&b.0).expect("finite scores"));
-        if std::env::var_os("TUNE_DEBUG").is_some() {
-            let clear: Vec<_> = found.iter().filter(|f| f.0.0 == 0.0).collect();
-            let smooth = clear
-                .iter()
-                .filter(|f| continuous(model, chains, &with(base, thorax, f.1.clone())))
-                .count();
-            eprintln!(
-                "{}: {} candidates, {} clear, {} of those continuous",
-                base.name,
-                found.len(),
-                clear.len(),
-                smooth
-            );
-        }
-        for (score, c) in found {
-            if best.as_ref().is_some_and(|b| b.0 <= score) {
-                break;
-            }
-            if continuous(model, chains, &with(base, thorax, c.clone())) {
-                *best = Some((score, c));
-                break;
-            }
-        }
+        pick(model, chains, poses, candidates, best);
     };
-    // No chest obstacle at all, if the straight line (or the humeral cylinder alone) clears.
-    let mut bare = base.clone();
-    bare.path.obstacle = match &base.path.obstacle {
-        Some((k, Obstacle::DoubleCylinder { v, .. })) => Some((*k, Obstacle::Cylinder(v.clone()))),
-        Some((_, Obstacle::Cylinder(c))) if c.frame.body == thorax => None,
-        other => other.clone(),
-    };
-    let (w, _, _) = worst(model, chains, poses, &bare, f64::INFINITY);
     if std::env::var_os("TUNE_DEBUG").is_some() {
+        // For comparison: the path without a chest obstacle (the humeral cylinder kept).
+        let mut bare = base.clone();
+        bare.path.obstacle = match &base.path.obstacle {
+            Some((k, Obstacle::DoubleCylinder { v, .. })) => {
+                Some((*k, Obstacle::Cylinder(v.clone())))
+            }
+            Some((_, Obstacle::Cylinder(c))) if c.frame.body == thorax => None,
+            other => other.clone(),
+        };
+        let (w, _, _) = worst(model, chains, poses, &bare, f64::INFINITY);
         eprintln!(
             "{} without a chest cylinder: {:.1} mm, continuous {}",
             base.name,
@@ -227,7 +244,11 @@ fn place(
             range(-0.1, 0.25, 0.01),
             range(0.02, 0.2, 0.01),
         );
-        if let Some((_, c)) = best.clone() {
+        if let Some(c) = best
+            .as_ref()
+            .and_then(|(_, m)| chest_of(m, thorax))
+            .cloned()
+        {
             let (x, z, r) = (c.frame.location.x, c.frame.location.z, c.radius);
             search(
                 &mut best,
@@ -248,7 +269,7 @@ fn place(
             return Some(m);
         }
     }
-    best.map(|(_, c)| with(base, thorax, c))
+    best.map(|(_, m)| m)
 }
 
 fn with_sphere(base: &Muscle, thorax: usize, centre: Vector3<f64>, radius: f64) -> Muscle {
@@ -282,38 +303,22 @@ fn place_sphere(
                 .all(|a| (f.point(a.body, &a.location) - c).norm() > r + END_MARGIN)
         })
     };
-    let mut best: Option<((f64, f64), Vector3<f64>, f64)> = None;
-    let search = |best: &mut Option<((f64, f64), Vector3<f64>, f64)>,
-                  xs: Vec<f64>,
-                  ys: Vec<f64>,
-                  zs: Vec<f64>,
-                  rs: Vec<f64>| {
-        let mut found = Vec::new();
+    let mut best: Best = None;
+    let search = |best: &mut Best, xs: Vec<f64>, ys: Vec<f64>, zs: Vec<f64>, rs: Vec<f64>| {
+        let mut candidates = Vec::new();
         for &x in &xs {
             for &yy in &ys {
                 for &z in &zs {
                     for &r in &rs {
                         let c = Vector3::new(x, yy, z);
-                        if !ends_clear(&c, r) {
-                            continue;
+                        if ends_clear(&c, r) {
+                            candidates.push(with_sphere(base, thorax, c, r));
                         }
-                        let (w, _, total) =
-                            worst(model, chains, poses, &with_sphere(base, thorax, c, r), 0.02);
-                        found.push((((w - CLEAR).max(0.0), total), c, r));
                     }
                 }
             }
         }
-        found.sort_by(|a, b| a.0.partial_cmp(&b.0).expect("finite scores"));
-        for (score, c, r) in found {
-            if best.as_ref().is_some_and(|b| b.0 <= score) {
-                break;
-            }
-            if continuous(model, chains, &with_sphere(base, thorax, c, r)) {
-                *best = Some((score, c, r));
-                break;
-            }
-        }
+        pick(model, chains, poses, candidates, best);
     };
     search(
         &mut best,
@@ -322,7 +327,11 @@ fn place_sphere(
         range(-0.05, 0.2, 0.01),
         range(0.02, 0.2, 0.01),
     );
-    if let Some((_, c, r)) = best {
+    let sphere = |m: &Muscle| match &m.path.obstacle {
+        Some((_, Obstacle::Sphere { frame, radius })) => Some((frame.location, *radius)),
+        _ => None,
+    };
+    if let Some((c, r)) = best.as_ref().and_then(|(_, m)| sphere(m)) {
         search(
             &mut best,
             range(c.x - 0.01, c.x + 0.01, 0.002),
@@ -331,7 +340,7 @@ fn place_sphere(
             range((r - 0.01).max(0.004), r + 0.01, 0.002),
         );
     }
-    best.map(|(_, c, r)| with_sphere(base, thorax, c, r))
+    best.map(|(_, m)| m)
 }
 
 fn main() {
