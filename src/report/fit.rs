@@ -62,10 +62,7 @@ pub fn to_json_value(initial_model: &Model, f: &Fit) -> serde_json::Value {
 }
 
 pub fn to_json(initial_model: &Model, f: &Fit) -> String {
-    let mut text =
-        serde_json::to_string_pretty(&to_json_value(initial_model, f)).expect("results serialise");
-    text.push('\n');
-    text
+    super::simulation::pretty(&to_json_value(initial_model, f))
 }
 
 /// Tables 5–8 and 10 of the run, then the fitted model's simulate tables.

@@ -163,8 +163,12 @@ pub fn to_json_value(model: &Model, s: &Simulation) -> serde_json::Value {
 }
 
 pub fn to_json(model: &Model, s: &Simulation) -> String {
-    let mut text =
-        serde_json::to_string_pretty(&to_json_value(model, s)).expect("results serialise");
+    pretty(&to_json_value(model, s))
+}
+
+/// A JSON document as printed: indented, with a final newline.
+pub fn pretty(v: &serde_json::Value) -> String {
+    let mut text = serde_json::to_string_pretty(v).expect("results serialise");
     text.push('\n');
     text
 }
