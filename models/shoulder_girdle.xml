@@ -122,7 +122,7 @@
     </Muscle>
     <Muscle name="trapt">
       <Origin body="thorax" location="0.004683 -0.0892 0.148033"/>
-      <Cylinder body="thorax" location="0.026 -0.029 0.128" orientation="-1.5707963267948966 0 0" radius="0.018" length="0.3" wrap="right"/>
+      <Cylinder body="thorax" location="0.024 -0.029 0.11" orientation="-1.5707963267948966 0 0" radius="0.036" length="0.3" wrap="right"/>
       <Insertion body="scapula" location="-0.080837 0.008012 -0.001728"/>
       <optimal_fiber_length min="0.039775" max="0.6364">0.1591</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0042</tendon_slack_length>
@@ -137,6 +137,7 @@
     </Muscle>
     <Muscle name="rmn">
       <Origin body="thorax" location="-0.0091 0.0627 0.108"/>
+      <Cylinder body="thorax" location="0.104 0.044 0.096" orientation="-1.5707963267948966 0 0" radius="0.014" length="0.3" wrap="right"/>
       <Insertion body="scapula" location="-0.11708 -0.00421 -0.01182"/>
       <optimal_fiber_length min="0.043875" max="0.702">0.1755</optimal_fiber_length>
       <tendon_slack_length min="1e-4" max="0.25">0.0044</tendon_slack_length>

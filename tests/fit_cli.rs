@@ -49,7 +49,20 @@ fn fitted() -> &'static (String, String, PathBuf) {
 
 #[test]
 fn the_written_model_differs_only_in_the_fitted_numbers_and_validates() {
-    let (_, text, written) = fitted();
+    let (json, text, written) = fitted();
+    // A parameter that ends where it started (e.g. on the bound it started at) keeps its line.
+    let fit: serde_json::Value = serde_json::from_str(json).unwrap();
+    let moved = fit["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|p| ["optimal_fiber_length_m", "tendon_slack_length_m"].map(|k| &p[k]))
+        .filter(|v| v["initial"].as_f64() != v["fitted"].as_f64())
+        .count();
+    assert!(
+        moved > 30,
+        "the fit moved only {moved} of the 38 parameters"
+    );
     let input = std::fs::read_to_string(root("models/shoulder_girdle.xml")).unwrap();
     let (a, b): (Vec<&str>, Vec<&str>) = (input.lines().collect(), text.lines().collect());
     assert_eq!(a.len(), b.len());
@@ -59,7 +72,7 @@ fn the_written_model_differs_only_in_the_fitted_numbers_and_validates() {
         .filter(|(x, y)| x != y)
         .map(|(x, y)| (*x, *y))
         .collect();
-    assert_eq!(changed.len(), 38, "one line per Lom and Lst");
+    assert_eq!(changed.len(), moved, "one line per Lom and Lst that moved");
     for (x, y) in &changed {
         let tag = |l: &str| l.trim().split('>').next().unwrap().to_string();
         assert_eq!(tag(x), tag(y), "only the element text changes");

@@ -121,13 +121,15 @@ fn each_posture_is_a_maximum_along_its_family() {
             e.target.protraction,
         )
         .unwrap();
-        let fam = posture.family;
+        // Both ways along the family's tangent (a step in one coordinate would miss the
+        // family where it folds back in that coordinate).
+        let mut towards = nalgebra::DVector::zeros(posture.unknowns.len() + 1);
+        towards[0] = 1.0;
+        let here = posture.point(e.coordinates.clone(), &towards).unwrap();
         for step in [-2e-3, 2e-3] {
-            let mut q = e.coordinates.clone();
-            q[fam] += step;
-            if posture.solve(&mut q).is_err() {
+            let Some(q) = posture.along(&here, step) else {
                 continue; // the family ends there: the optimum is at a limit
-            }
+            };
             let (f, _) = sim.force_at(&e.exercise, protocol, &q).unwrap();
             assert!(
                 f <= e.force + 1e-6 * e.force.abs(),

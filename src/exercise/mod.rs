@@ -2,6 +2,8 @@
 //! meet the protocol and the target angles, the activations from the gains' signs, and the
 //! exercise force (design §4.6).
 
+mod brent;
+pub mod family;
 pub mod gradient;
 pub mod posture;
 
@@ -12,13 +14,16 @@ use crate::kinematics::{Chains, ConstraintSolver, Frames};
 use crate::model::Model;
 use crate::muscle::{EquilibriumError, State, Unit};
 use crate::path::MusclePaths;
+use family::End;
 use posture::{Posture, PostureError};
 
 /// Gains smaller than this (N per N of muscle force) count as no effect: '-' in the thesis's
 /// Table 2, activation 0.
 pub const NEGLIGIBLE_GAIN: f64 = 0.01;
-/// Samples of the posture family before refinement.
-const FAMILY_SAMPLES: usize = 41;
+/// How closely (rad along the family) each local maximum is refined.
+const REFINE_TOLERANCE: f64 = 1e-7;
+/// Tries at a first posture of the family, spread over the family coordinate's range.
+const START_TRIES: usize = 41;
 
 /// A muscle's activation in an exercise.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -174,6 +179,38 @@ impl<'a> Simulator<'a> {
         Ok((force, muscles))
     }
 
+    /// A first posture of the family: the family coordinate at its default value, else at the
+    /// nearest of [`START_TRIES`] values across its range that has a posture; each try starts
+    /// from the default pose.
+    fn start(&self, posture: &Posture) -> Result<Vec<f64>, String> {
+        let m = self.model;
+        let fam = posture.family;
+        let (lo, hi) = (m.coordinates[fam].min, m.coordinates[fam].max);
+        let default = &self.solver.default_pose;
+        let mut tries: Vec<f64> = (0..START_TRIES)
+            .map(|k| lo + (hi - lo) * k as f64 / (START_TRIES - 1) as f64)
+            .collect();
+        tries.sort_by(|a, b| {
+            (a - default[fam])
+                .abs()
+                .total_cmp(&(b - default[fam]).abs())
+        });
+        tries.insert(0, default[fam].clamp(lo, hi));
+        let mut first_reason = None;
+        for x in tries {
+            let mut q = default.clone();
+            q[fam] = x;
+            match posture.solve(&mut q) {
+                Ok(()) => return Ok(q),
+                Err(reason) => {
+                    first_reason
+                        .get_or_insert(format!("{} = {x:.3}: {reason}", m.coordinates[fam].name));
+                }
+            }
+        }
+        Err(first_reason.unwrap_or_default())
+    }
+
     /// The posture of maximal force for `target`, and everything at it.
     pub fn simulate(&self, target: &Target) -> Result<ExerciseResult, ExerciseError> {
         let m = self.model;
@@ -197,194 +234,80 @@ impl<'a> Simulator<'a> {
             source,
         })?;
         let fam = posture.family;
-        let (lo, hi) = (m.coordinates[fam].min, m.coordinates[fam].max);
-        let grid: Vec<f64> = (0..FAMILY_SAMPLES)
-            .map(|k| lo + (hi - lo) * k as f64 / (FAMILY_SAMPLES - 1) as f64)
-            .collect();
-        // Continue from the grid point nearest the default outward in both directions.
-        let start = (0..FAMILY_SAMPLES)
-            .min_by(|&a, &b| {
-                (grid[a] - self.solver.default_pose[fam])
-                    .abs()
-                    .total_cmp(&(grid[b] - self.solver.default_pose[fam]).abs())
-            })
-            .unwrap_or(0);
-        let mut solved: Vec<Option<(Vec<f64>, f64)>> = vec![None; FAMILY_SAMPLES];
-        let mut reasons: Vec<String> = Vec::new();
-        let mut attempt = |k: usize,
-                           seed: &[f64],
-                           solved: &mut Vec<Option<(Vec<f64>, f64)>>|
-         -> Option<Vec<f64>> {
-            let mut q = seed.to_vec();
-            q[fam] = grid[k];
-            match posture.solve(&mut q) {
-                Ok(()) => {
-                    let force = self.force_at(exercise, protocol, &q).ok()?.0;
-                    solved[k] = Some((q.clone(), force));
-                    Some(q)
-                }
-                Err(reason) => {
-                    reasons.push(format!(
-                        "{} = {:.3}: {reason}",
-                        m.coordinates[fam].name, grid[k]
-                    ));
-                    None
-                }
-            }
+        let unreachable = |detail: String| ExerciseError::Posture {
+            exercise: exercise.into(),
+            source: PostureError::Unreachable {
+                elevation: target.elevation,
+                protraction: target.protraction,
+                detail,
+            },
         };
-        let default = self.solver.default_pose.clone();
-        let mut seed = default.clone();
-        for k in start..FAMILY_SAMPLES {
-            if let Some(q) = attempt(k, &seed, &mut solved) {
-                seed = q;
+        let start = self.start(&posture).map_err(unreachable)?;
+        let trace = posture.trace(start).map_err(unreachable)?;
+        let force = |q: &[f64]| self.force_at(exercise, protocol, q).ok().map(|r| r.0);
+        let forces: Vec<Option<f64>> = trace.points.iter().map(|p| force(&p.q)).collect();
+        // Every local maximum of the traced points is refined and the best refined one
+        // taken: refining only the best point made the maximal force jump when two peaks'
+        // points swapped order (docs/fit.md).
+        let last = trace.points.len() - 1;
+        let lower = |k: Option<usize>, f: f64| {
+            k.filter(|&k| k <= last)
+                .and_then(|k| forces[k])
+                .is_none_or(|g| g <= f)
+        };
+        let mut best: Option<(Vec<f64>, f64, Option<&End>)> = None;
+        for (k, point) in trace.points.iter().enumerate() {
+            let Some(f) = forces[k] else { continue };
+            if !(lower(k.checked_sub(1), f) && lower(Some(k + 1), f)) {
+                continue;
             }
-        }
-        seed = solved[start]
-            .as_ref()
-            .map_or(default.clone(), |(q, _)| q.clone());
-        for k in (0..start).rev() {
-            if let Some(q) = attempt(k, &seed, &mut solved) {
-                seed = q;
-            }
-        }
-        // Every local maximum of the samples (an infeasible neighbour counts as lower) is
-        // refined, and the best refined one taken: refining only the best sample made the
-        // maximal force jump when two peaks' samples swapped order (docs/fit.md).
-        let force_of = |k: usize| solved[k].as_ref().map(|r| r.1);
-        let candidates: Vec<usize> = (0..FAMILY_SAMPLES)
-            .filter(|&k| {
-                let Some(f) = force_of(k) else { return false };
-                let lower = |j: Option<usize>| {
-                    j.filter(|&j| j < FAMILY_SAMPLES)
-                        .and_then(force_of)
-                        .is_none_or(|g| g <= f)
-                };
-                lower(k.checked_sub(1)) && lower(Some(k + 1))
-            })
-            .collect();
-        if candidates.is_empty() {
-            return Err(ExerciseError::Posture {
-                exercise: exercise.into(),
-                source: PostureError::Unreachable {
-                    elevation: target.elevation,
-                    protraction: target.protraction,
-                    detail: reasons.first().cloned().unwrap_or_default(),
-                },
-            });
-        }
-        let refine = |best: usize| -> (Vec<f64>, f64, Option<String>) {
-            // Refine between the neighbours (golden section), keeping to feasible postures; where a
-            // neighbour is infeasible, the family's end between it and the best sample bounds the
-            // search instead (found by bisection), since the optimum often sits there.
-            let (mut q_best, mut f_best) = solved[best].clone().unwrap();
-            let eval = |x: f64, seed: &[f64]| -> Option<(Vec<f64>, f64)> {
-                let mut q = seed.to_vec();
-                q[fam] = x;
-                posture.solve(&mut q).ok()?;
-                Some((q.clone(), self.force_at(exercise, protocol, &q).ok()?.0))
-            };
-            let end_toward = |outside: f64| -> f64 {
-                let (mut inside, mut outside) = (grid[best], outside);
-                for _ in 0..30 {
-                    let mid = 0.5 * (inside + outside);
-                    if eval(mid, &solved[best].as_ref().unwrap().0).is_some() {
-                        inside = mid
-                    } else {
-                        outside = mid
-                    }
-                }
-                inside
-            };
-            let neighbour = |k: Option<usize>| k.and_then(|k| solved.get(k).cloned().flatten());
-            let left = neighbour(best.checked_sub(1));
-            let right = neighbour(Some(best + 1));
-            let mut a = match (&left, best.checked_sub(1)) {
-                (Some((q, _)), _) => q[fam],
-                (None, Some(k)) => end_toward(grid[k]),
-                (None, None) => grid[best],
-            };
-            let mut b = match (&right, grid.get(best + 1)) {
-                (Some((q, _)), _) => q[fam],
-                (None, Some(&x)) => end_toward(x),
-                (None, None) => grid[best],
-            };
-            for x in [a, b] {
-                if let Some(r) = eval(x, &q_best)
-                    && r.1 > f_best
-                {
-                    (q_best, f_best) = r;
-                }
-            }
-            // Golden section: one new evaluation per step.
-            let ratio = 0.5 * (5f64.sqrt() - 1.0);
-            let score = |r: &Option<(Vec<f64>, f64)>| r.as_ref().map_or(f64::NEG_INFINITY, |r| r.1);
-            let mut x1 = b - ratio * (b - a);
-            let mut x2 = a + ratio * (b - a);
-            let mut r1 = eval(x1, &q_best);
-            let mut r2 = eval(x2, &q_best);
-            while b - a > 1e-6 {
-                for r in [&r1, &r2].into_iter().flatten() {
-                    if r.1 > f_best {
-                        (q_best, f_best) = r.clone();
-                    }
-                }
-                if score(&r1) >= score(&r2) {
-                    b = x2;
-                    x2 = x1;
-                    r2 = r1;
-                    x1 = b - ratio * (b - a);
-                    r1 = eval(x1, &q_best);
-                } else {
-                    a = x1;
-                    x1 = x2;
-                    r1 = r2;
-                    x2 = a + ratio * (b - a);
-                    r2 = eval(x2, &q_best);
-                }
-            }
-            for r in [r1, r2].into_iter().flatten() {
-                if r.1 > f_best {
-                    (q_best, f_best) = r;
-                }
-            }
-            // At a limit: the family's own range ends there, or the family ends (a coordinate
-            // reaches its range, or no posture exists) within 1e-6 rad of the optimum.
-            let ends = |x: f64| (x - q_best[fam]).abs() < 1e-6;
-            let at_limit = if (q_best[fam] - lo).abs() < 1e-9 || (q_best[fam] - hi).abs() < 1e-9 {
-                Some(format!(
-                    "{} at the end of its range",
-                    m.coordinates[fam].name
-                ))
-            } else if (left.is_none() && ends(a)) || (right.is_none() && ends(b)) {
-                let mut q = q_best.clone();
-                q[fam] += if left.is_none() && ends(a) {
-                    -1e-5
-                } else {
-                    1e-5
-                };
-                Some(match posture.solve(&mut q) {
-                    Err(reason) => format!(
-                        "the posture family ends here ({} = {:.4}): {reason}",
-                        m.coordinates[fam].name, q_best[fam]
-                    ),
-                    Ok(()) => format!(
-                        "the posture family ends near {} = {:.4}",
-                        m.coordinates[fam].name, q_best[fam]
-                    ),
+            // Between the neighbours, measured along this point's tangent.
+            let reach = |j: Option<usize>| {
+                j.filter(|&j| j <= last).map_or(0.0, |j| {
+                    let free = posture.free();
+                    free.iter()
+                        .enumerate()
+                        .map(|(i, &c)| point.tangent[i] * (trace.points[j].q[c] - point.q[c]))
+                        .sum::<f64>()
                 })
+            };
+            let (a, b) = (reach(k.checked_sub(1)), reach(Some(k + 1)));
+            let mut candidate = (point.q.clone(), f, 0.0);
+            if let Some((sigma, g, q)) = brent::maximize(
+                |sigma| {
+                    let q = posture.along(point, sigma)?;
+                    Some((force(&q)?, q))
+                },
+                a,
+                b,
+                REFINE_TOLERANCE,
+            ) && g > f
+            {
+                candidate = (q, g, sigma);
+            }
+            // At an end of the family when the end point is the optimum to the tolerance.
+            let end = if k == 0 && (candidate.2 - a).abs() <= 2.0 * REFINE_TOLERANCE {
+                Some(&trace.ends[0])
+            } else if k == last && (candidate.2 - b).abs() <= 2.0 * REFINE_TOLERANCE {
+                Some(&trace.ends[1])
             } else {
                 None
             };
-            (q_best, f_best, at_limit)
-        };
-        let mut refined: Option<(Vec<f64>, f64, Option<String>)> = None;
-        for &k in &candidates {
-            let r = refine(k);
-            if refined.as_ref().is_none_or(|b| r.1 > b.1) {
-                refined = Some(r);
+            if best.as_ref().is_none_or(|b| candidate.1 > b.1) {
+                best = Some((candidate.0, candidate.1, end));
             }
         }
-        let (q_best, _, at_limit) = refined.expect("at least one candidate");
+        let (q_best, _, end) =
+            best.ok_or_else(|| unreachable("no posture of the family gives a force".into()))?;
+        let at_limit = end.map(|end| match end {
+            End::Range(c, bound) => format!(
+                "the posture family ends here: {} at its range bound {bound}",
+                m.coordinates[*c].name
+            ),
+            End::NoPosture(reason) => format!("the posture family ends here: {reason}"),
+            End::Closed => "the posture family closes on itself".into(),
+            End::Length => "the posture family was cut (too long to trace)".into(),
+        });
         let (force, muscles) = self.force_at(exercise, protocol, &q_best)?;
         let mut frames = Frames::new(m);
         frames.update(m, &q_best);

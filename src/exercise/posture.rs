@@ -3,9 +3,10 @@
 //! angles — a one-parameter family for the shoulder — and, along that family, the posture of
 //! maximal exercise force.
 //!
-//! The family is parameterised by one free coordinate (the one that leaves the best-conditioned
-//! system, found once per protocol); the other unknowns are solved by damped Newton with a
-//! central-difference Jacobian, continued along the family from the default pose.
+//! The equations are solved by Broyden's method (a finite-difference Jacobian to start and
+//! whenever a step fails), with one more equation that picks the point of the family: one
+//! coordinate held (the family coordinate, the best-conditioned choice at the default pose, to
+//! find a first posture) or a hyperplane across the family (family.rs traces it).
 
 use crate::kinematics::angles::absolute;
 use crate::kinematics::{ConstraintSolver, Frames};
@@ -131,7 +132,7 @@ impl<'a> Posture<'a> {
             }
             p.family = candidate;
             p.unknowns = free.iter().copied().filter(|&c| c != candidate).collect();
-            let j = p.jacobian(&q0);
+            let j = p.jacobian(&q0).remove_column(0);
             let sv = j.singular_values();
             let cond = sv.max() / sv.min().max(1e-300);
             if best.is_none_or(|(c, _)| cond < c) {
@@ -185,14 +186,25 @@ impl<'a> Posture<'a> {
         (u, e, t)
     }
 
-    /// Forward differences: the Jacobian only steers Newton (the residuals are exact), so its
-    /// O(h) error costs a little convergence rate, not accuracy.
-    fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
-        let k = self.unknowns.len();
-        let mut j = DMatrix::zeros(k, k);
+    /// The free coordinates in the order of the Jacobian's columns: the family coordinate first.
+    pub fn free(&self) -> Vec<CoordinateIndex> {
+        std::iter::once(self.family)
+            .chain(self.unknowns.iter().copied())
+            .collect()
+    }
+
+    /// The equations' Jacobian over the free coordinates (rows: equations, columns: [`free`]),
+    /// by forward differences: it steers Newton and gives the family's tangent, whose O(h)
+    /// error costs convergence rate and a slightly skewed step, never accuracy (the residuals
+    /// are exact).
+    ///
+    /// [`free`]: Posture::free
+    pub fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
+        let free = self.free();
+        let mut j = DMatrix::zeros(self.unknowns.len(), free.len());
         let base = self.residuals(q);
         let mut a = q.to_vec();
-        for (col, &c) in self.unknowns.iter().enumerate() {
+        for (col, &c) in free.iter().enumerate() {
             a[c] = q[c] + FD_STEP;
             let plus = self.residuals(&a);
             a[c] = q[c];
@@ -204,25 +216,55 @@ impl<'a> Posture<'a> {
     /// Solves the unknowns of `q` in place (they are the start), with the family coordinate and
     /// the held ones as given; `Err` with the reason when it does not converge within range.
     pub fn solve(&self, q: &mut [f64]) -> Result<(), String> {
+        let mut along = DVector::zeros(self.unknowns.len() + 1);
+        along[0] = 1.0;
+        let at = q[self.family];
+        self.correct(q, &along, at)?;
+        self.check(q)
+    }
+
+    /// Solves the equations together with one more, `along`·z = `at` over the free coordinates
+    /// z (a hyperplane through the family, or one coordinate held), in place from `q`. Only
+    /// convergence is checked here, not ranges or branch. Returns the iterations taken.
+    pub fn correct(&self, q: &mut [f64], along: &DVector<f64>, at: f64) -> Result<usize, String> {
         for &(c, v) in &self.held {
             q[c] = v;
         }
+        let free = self.free();
+        let k = self.unknowns.len();
+        let extra = |q: &[f64]| {
+            free.iter()
+                .zip(along.iter())
+                .map(|(&c, a)| a * q[c])
+                .sum::<f64>()
+                - at
+        };
+        let residuals = |q: &[f64]| {
+            let mut r = self.residuals(q).resize_vertically(k + 1, 0.0);
+            r[k] = extra(q);
+            r
+        };
         // Broyden's method: the Jacobian of the last solve (postures along the family are
         // close), updated by rank one each step; a fresh finite-difference Jacobian when a step
-        // fails to reduce the residual.
+        // fails to reduce the residual. The extra equation is linear: its row is exact.
         let mut j = match self.last_jacobian.borrow().clone() {
             Some(j) => j,
             None => self.jacobian(q),
         };
+        let stacked = |j: &DMatrix<f64>| {
+            let mut s = j.clone().resize_vertically(k + 1, 0.0);
+            s.set_row(k, &along.transpose());
+            s
+        };
         let mut fresh = false;
-        let mut r = self.residuals(q);
+        let mut r = residuals(q);
         let mut worst = r.amax();
-        for _ in 0..MAX_ITERATIONS {
+        for iteration in 0..MAX_ITERATIONS {
             if worst <= TOLERANCE {
                 *self.last_jacobian.borrow_mut() = Some(j);
-                return self.check(q);
+                return Ok(iteration);
             }
-            let Some(step) = j.clone().lu().solve(&r) else {
+            let Some(step) = stacked(&j).lu().solve(&r) else {
                 if fresh {
                     return Err("the posture equations are singular".into());
                 }
@@ -237,15 +279,15 @@ impl<'a> Posture<'a> {
                 1.0
             };
             let dx = -step * scale;
-            for (k, &c) in self.unknowns.iter().enumerate() {
-                q[c] += dx[k];
+            for (i, &c) in free.iter().enumerate() {
+                q[c] += dx[i];
             }
-            let r_new = self.residuals(q);
+            let r_new = residuals(q);
             let new_worst = r_new.amax();
             if new_worst > 0.9 * worst && !fresh {
                 // Undo, and retry with a fresh Jacobian.
-                for (k, &c) in self.unknowns.iter().enumerate() {
-                    q[c] -= dx[k];
+                for (i, &c) in free.iter().enumerate() {
+                    q[c] -= dx[i];
                 }
                 j = self.jacobian(q);
                 fresh = true;
@@ -253,8 +295,8 @@ impl<'a> Posture<'a> {
             }
             let dd = dx.norm_squared();
             if dd > 0.0 {
-                let correction = (&r_new - &r - &j * &dx) / dd;
-                j += correction * dx.transpose();
+                let change = r_new.rows(0, k) - r.rows(0, k) - &j * &dx;
+                j += (change / dd) * dx.transpose();
             }
             fresh = false;
             r = r_new;
@@ -263,16 +305,39 @@ impl<'a> Posture<'a> {
         Err(format!("Newton did not converge (residual {worst:.2e})"))
     }
 
-    /// The branch and range checks of a solved posture.
-    fn check(&self, q: &[f64]) -> Result<(), String> {
+    /// The coordinate furthest outside its range at `q`, with the bound it crossed.
+    pub fn range_violation(&self, q: &[f64]) -> Option<(CoordinateIndex, f64)> {
+        let mut worst: Option<(f64, CoordinateIndex, f64)> = None;
         for (c, coord) in self.model.coordinates.iter().enumerate() {
-            if q[c] < coord.min || q[c] > coord.max {
-                return Err(format!(
-                    "{} = {:.4} is outside its range [{}, {}]",
-                    coord.name, q[c], coord.min, coord.max
-                ));
+            let (by, bound) = if q[c] < coord.min {
+                (coord.min - q[c], coord.min)
+            } else if q[c] > coord.max {
+                (q[c] - coord.max, coord.max)
+            } else {
+                continue;
+            };
+            if worst.is_none_or(|(w, _, _)| by > w) {
+                worst = Some((by, c, bound));
             }
         }
+        worst.map(|(_, c, bound)| (c, bound))
+    }
+
+    /// The range and branch checks of a solved posture.
+    pub fn check(&self, q: &[f64]) -> Result<(), String> {
+        if let Some((c, _)) = self.range_violation(q) {
+            let coord = &self.model.coordinates[c];
+            return Err(format!(
+                "{} = {:.4} is outside its range [{}, {}]",
+                coord.name, q[c], coord.min, coord.max
+            ));
+        }
+        self.branch(q)
+    }
+
+    /// The branch checks: the humerus along the required direction (not against it), and the
+    /// epicondyle axis the required way round (not half a turn from it).
+    pub fn branch(&self, q: &[f64]) -> Result<(), String> {
         let mut frames = self.frames.borrow_mut();
         frames.update(self.model, q);
         let (u, e, t) = self.axes(&frames);

@@ -245,7 +245,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1591,
         lst: 0.0042,
         fom: 409.2,
-        wrap: Wrap::Thorax(chest([0.026, -0.029, 0.128], 0.018, WrapSense::Right)),
+        wrap: Wrap::Thorax(chest([0.024, -0.029, 0.110], 0.036, WrapSense::Right)),
     },
     Bundle {
         name: "lvs",
@@ -261,7 +261,7 @@ const BUNDLES: [Bundle; 19] = [
         lom: 0.1755,
         lst: 0.0044,
         fom: 221.5,
-        wrap: Wrap::None,
+        wrap: Wrap::Thorax(chest([0.104, 0.044, 0.096], 0.014, WrapSense::Right)),
     },
     Bundle {
         name: "rmjt2",
