@@ -14,7 +14,7 @@ use crate::kinematics::{Chains, ConstraintSolver, Frames};
 use crate::model::Model;
 use crate::muscle::{EquilibriumError, State, Unit};
 use crate::path::MusclePaths;
-use family::End;
+use family::{End, Trace};
 use posture::{Posture, PostureError};
 
 /// Gains smaller than this (N per N of muscle force) count as no effect: '-' in the thesis's
@@ -122,13 +122,8 @@ impl<'a> Simulator<'a> {
         })
     }
 
-    /// The exercise force at posture `q` with the activations its gains call for.
-    pub fn force_at(
-        &self,
-        exercise: &str,
-        protocol: usize,
-        q: &[f64],
-    ) -> Result<(f64, Vec<MuscleInExercise>), ExerciseError> {
+    /// What the posture `q` gives independently of the muscle parameters.
+    pub fn geometry_at(&self, protocol: usize, q: &[f64]) -> Result<Geometry, ApparatusError> {
         let m = self.model;
         let mut frames = Frames::new(m);
         frames.update(m, q);
@@ -140,19 +135,31 @@ impl<'a> Simulator<'a> {
             &frames,
             &self.chains,
             &m.protocols[protocol],
-        )
-        .map_err(|source| ExerciseError::Apparatus {
-            exercise: exercise.into(),
-            source,
-        })?;
-        let mut force = if self.gravity {
-            app.gravity_force(m, &frames, &self.chains)
-        } else {
-            0.0
-        };
-        let mut muscles = Vec::with_capacity(m.muscles.len());
-        for (i, muscle) in m.muscles.iter().enumerate() {
-            let gain = app.gain(paths.moment_arms_of(i));
+        )?;
+        Ok(Geometry {
+            q: q.to_vec(),
+            gains: (0..m.muscles.len())
+                .map(|i| app.gain(paths.moment_arms_of(i)))
+                .collect(),
+            lengths: paths.lengths.clone(),
+            gravity: if self.gravity {
+                app.gravity_force(m, &frames, &self.chains)
+            } else {
+                0.0
+            },
+        })
+    }
+
+    /// The exercise force at `geometry` with the activations its gains call for.
+    pub fn force_of(
+        &self,
+        exercise: &str,
+        geometry: &Geometry,
+    ) -> Result<(f64, Vec<MuscleInExercise>), ExerciseError> {
+        let mut force = geometry.gravity;
+        let mut muscles = Vec::with_capacity(self.model.muscles.len());
+        for (i, muscle) in self.model.muscles.iter().enumerate() {
+            let gain = geometry.gains[i];
             let activation = if gain > NEGLIGIBLE_GAIN {
                 Activation::On
             } else if gain < -NEGLIGIBLE_GAIN {
@@ -160,7 +167,7 @@ impl<'a> Simulator<'a> {
             } else {
                 Activation::Negligible
             };
-            let length = paths.lengths[i];
+            let length = geometry.lengths[i];
             let state = Unit::of(muscle)
                 .equilibrium(length, activation.level())
                 .map_err(|source| ExerciseError::Equilibrium {
@@ -177,6 +184,22 @@ impl<'a> Simulator<'a> {
             });
         }
         Ok((force, muscles))
+    }
+
+    /// The exercise force at posture `q` with the activations its gains call for.
+    pub fn force_at(
+        &self,
+        exercise: &str,
+        protocol: usize,
+        q: &[f64],
+    ) -> Result<(f64, Vec<MuscleInExercise>), ExerciseError> {
+        let geometry =
+            self.geometry_at(protocol, q)
+                .map_err(|source| ExerciseError::Apparatus {
+                    exercise: exercise.into(),
+                    source,
+                })?;
+        self.force_of(exercise, &geometry)
     }
 
     /// A first posture of the family: the family coordinate at its default value, else at the
@@ -211,8 +234,23 @@ impl<'a> Simulator<'a> {
         Err(first_reason.unwrap_or_default())
     }
 
-    /// The posture of maximal force for `target`, and everything at it.
-    pub fn simulate(&self, target: &Target) -> Result<ExerciseResult, ExerciseError> {
+    fn posture(&self, target: &Target, protocol: usize) -> Result<Posture<'_>, ExerciseError> {
+        Posture::new(
+            self.model,
+            &self.solver,
+            &self.reference,
+            &self.model.protocols[protocol],
+            target.elevation,
+            target.protraction,
+        )
+        .map_err(|source| ExerciseError::Posture {
+            exercise: target.exercise.clone(),
+            source,
+        })
+    }
+
+    /// The traced posture family of `target`, with the geometry at each of its points.
+    pub fn family(&self, target: &Target) -> Result<Family, ExerciseError> {
         let m = self.model;
         let exercise = target.exercise.as_str();
         let protocol =
@@ -221,19 +259,7 @@ impl<'a> Simulator<'a> {
                     exercise: exercise.into(),
                     protocol: target.protocol.clone(),
                 })?;
-        let posture = Posture::new(
-            m,
-            &self.solver,
-            &self.reference,
-            &m.protocols[protocol],
-            target.elevation,
-            target.protraction,
-        )
-        .map_err(|source| ExerciseError::Posture {
-            exercise: exercise.into(),
-            source,
-        })?;
-        let fam = posture.family;
+        let posture = self.posture(target, protocol)?;
         let unreachable = |detail: String| ExerciseError::Posture {
             exercise: exercise.into(),
             source: PostureError::Unreachable {
@@ -244,8 +270,44 @@ impl<'a> Simulator<'a> {
         };
         let start = self.start(&posture).map_err(unreachable)?;
         let trace = posture.trace(start).map_err(unreachable)?;
+        // A point where the held motions are degenerate gives no force: it stays out of the
+        // search (None), as an infeasible posture would.
+        let geometry = trace
+            .points
+            .iter()
+            .map(|p| self.geometry_at(protocol, &p.q).ok())
+            .collect();
+        Ok(Family {
+            target: target.clone(),
+            protocol,
+            trace,
+            geometry,
+        })
+    }
+
+    /// The posture of maximal force for `target`, and everything at it.
+    pub fn simulate(&self, target: &Target) -> Result<ExerciseResult, ExerciseError> {
+        self.maximum(&self.family(target)?)
+    }
+
+    /// The posture of maximal force along `family` (traced by this or any model of the same
+    /// geometry: only the muscle parameters may differ), and everything at it.
+    pub fn maximum(&self, family: &Family) -> Result<ExerciseResult, ExerciseError> {
+        let m = self.model;
+        let target = &family.target;
+        let exercise = target.exercise.as_str();
+        let protocol = family.protocol;
+        let posture = self.posture(target, protocol)?;
+        let trace = &family.trace;
         let force = |q: &[f64]| self.force_at(exercise, protocol, q).ok().map(|r| r.0);
-        let forces: Vec<Option<f64>> = trace.points.iter().map(|p| force(&p.q)).collect();
+        let forces: Vec<Option<f64>> = family
+            .geometry
+            .iter()
+            .map(|g| {
+                g.as_ref()
+                    .and_then(|g| self.force_of(exercise, g).ok().map(|r| r.0))
+            })
+            .collect();
         // Every local maximum of the traced points is refined and the best refined one
         // taken: refining only the best point made the maximal force jump when two peaks'
         // points swapped order (docs/fit.md).
@@ -255,6 +317,7 @@ impl<'a> Simulator<'a> {
                 .and_then(|k| forces[k])
                 .is_none_or(|g| g <= f)
         };
+        let free = posture.free();
         let mut best: Option<(Vec<f64>, f64, Option<&End>)> = None;
         for (k, point) in trace.points.iter().enumerate() {
             let Some(f) = forces[k] else { continue };
@@ -264,7 +327,6 @@ impl<'a> Simulator<'a> {
             // Between the neighbours, measured along this point's tangent.
             let reach = |j: Option<usize>| {
                 j.filter(|&j| j <= last).map_or(0.0, |j| {
-                    let free = posture.free();
                     free.iter()
                         .enumerate()
                         .map(|(i, &c)| point.tangent[i] * (trace.points[j].q[c] - point.q[c]))
@@ -297,8 +359,14 @@ impl<'a> Simulator<'a> {
                 best = Some((candidate.0, candidate.1, end));
             }
         }
-        let (q_best, _, end) =
-            best.ok_or_else(|| unreachable("no posture of the family gives a force".into()))?;
+        let (q_best, _, end) = best.ok_or_else(|| ExerciseError::Posture {
+            exercise: exercise.into(),
+            source: PostureError::Unreachable {
+                elevation: target.elevation,
+                protraction: target.protraction,
+                detail: "no posture of the family gives a force".into(),
+            },
+        })?;
         let at_limit = end.map(|end| match end {
             End::Range(c, bound) => format!(
                 "the posture family ends here: {} at its range bound {bound}",
@@ -321,8 +389,30 @@ impl<'a> Simulator<'a> {
             protraction: measured(m, &frames, &self.reference, &pr.protraction),
             coordinates: q_best,
             muscles,
-            family: m.coordinates[fam].name.clone(),
+            family: m.coordinates[posture.family].name.clone(),
             at_limit,
         })
     }
+}
+
+/// What a posture gives that does not depend on the muscle parameters: each muscle's gain and
+/// musculotendon length, and gravity's share of the force.
+#[derive(Clone, Debug)]
+pub struct Geometry {
+    pub q: Vec<f64>,
+    pub gains: Vec<f64>,
+    pub lengths: Vec<f64>,
+    pub gravity: f64,
+}
+
+/// One exercise's traced posture family with the geometry at its points (`None` where the
+/// held motions are degenerate). The family and the geometry depend on the model's geometry
+/// and the target only, so a fit traces each family once and re-finds the maximum along it for
+/// every parameter set.
+#[derive(Clone, Debug)]
+pub struct Family {
+    pub target: Target,
+    pub protocol: usize,
+    pub trace: Trace,
+    pub geometry: Vec<Option<Geometry>>,
 }

@@ -38,12 +38,15 @@ pub fn fit(
     let x0 = values(model, &vars);
     let (lo, hi): (Vec<f64>, Vec<f64>) = vars.iter().map(|v| (v.min, v.max)).unzip();
     let fitted_targets: Vec<Target> = fitted.iter().map(|&i| targets[i].clone()).collect();
+    // The posture families do not depend on the muscle parameters: traced once, each
+    // evaluation re-finds the maxima along them.
+    let families = Simulation::families(model, &fitted_targets, gravity)?;
     let all: Vec<usize> = (0..fitted_targets.len()).collect();
     let mut work = model.clone();
     let fitted_exercises = fitted.to_vec();
     let outcome = minimize(&x0, &lo, &hi, settings, |x| {
         set(&mut work, &vars, x);
-        let s = Simulation::run(&work, &fitted_targets, gravity).ok()?;
+        let s = Simulation::run_on(&work, &families, gravity).ok()?;
         Some(residuals(&work, &s, &all, &vars))
     });
     set(&mut work, &vars, &outcome.x);

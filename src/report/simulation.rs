@@ -1,7 +1,7 @@
 //! A simulation of every target exercise, and its outputs: the JSON scripts rely on, a CSV of
 //! the exercises, and the thesis-format tables (Tables 2–5, Appendices A and C).
 
-use crate::exercise::{ExerciseError, ExerciseResult, Simulator};
+use crate::exercise::{ExerciseError, ExerciseResult, Family, Simulator};
 use crate::format::targets::Target;
 use crate::format::write::format_number;
 use crate::model::Model;
@@ -27,6 +27,41 @@ impl Simulation {
         let exercises = targets
             .iter()
             .map(|t| sim.simulate(t))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Simulation {
+            model: model.name.clone(),
+            exercises,
+        })
+    }
+
+    /// The traced posture families of `targets` (geometry only: they hold for any muscle
+    /// parameters of this model).
+    pub fn families(
+        model: &Model,
+        targets: &[Target],
+        gravity: bool,
+    ) -> Result<Vec<Family>, SimulationError> {
+        let sim = Simulator::new(model, gravity)
+            .map_err(|e| SimulationError::DefaultPose(e.to_string()))?;
+        Ok(targets
+            .iter()
+            .map(|t| sim.family(t))
+            .collect::<Result<Vec<_>, _>>()?)
+    }
+
+    /// Simulates every family's exercise with `model`'s muscle parameters; the same as
+    /// [`Simulation::run`] on the families' targets when `model` has the geometry they were
+    /// traced with.
+    pub fn run_on(
+        model: &Model,
+        families: &[Family],
+        gravity: bool,
+    ) -> Result<Simulation, SimulationError> {
+        let sim = Simulator::new(model, gravity)
+            .map_err(|e| SimulationError::DefaultPose(e.to_string()))?;
+        let exercises = families
+            .iter()
+            .map(|f| sim.maximum(f))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Simulation {
             model: model.name.clone(),
