@@ -1,28 +1,41 @@
-//! The all-12 fit of the default model (issue 6 target: ≤ 2 s wall on one core).
+//! The all-12 fit of the default model (issue 6 target: ≤ 2 s wall on one core): the default
+//! fit (the first solver run and its restarts), and the first run alone.
 
 mod common;
 
-use model_tool::fit::bounded_lm::Settings;
-use model_tool::fit::fit;
+use model_tool::fit::{Options, fit};
 
 fn main() {
     divan::main();
 }
 
-#[divan::bench(sample_count = 3)]
-fn fit_all_12_exercises(bencher: divan::Bencher) {
+fn run(options: &Options) -> f64 {
     let m = common::default_model();
     let targets = common::garner_shim_targets(&m);
     let all: Vec<usize> = (0..targets.len()).collect();
-    bencher.bench_local(|| {
-        let f = fit(
-            &m,
-            divan::black_box(&targets),
-            &all,
-            false,
-            Settings::default(),
-        )
-        .unwrap();
-        f.fitted.total_abs_error_pct()
-    });
+    let f = fit(
+        &m,
+        divan::black_box(&targets),
+        &all,
+        false,
+        options,
+        &mut |_| {},
+    )
+    .unwrap();
+    f.fitted.total_abs_error_pct()
+}
+
+#[divan::bench(sample_count = 3)]
+fn fit_all_12_default(bencher: divan::Bencher) {
+    let options = Options::default();
+    bencher.bench_local(|| run(&options));
+}
+
+#[divan::bench(sample_count = 3)]
+fn fit_all_12_first_run_only(bencher: divan::Bencher) {
+    let options = Options {
+        restarts: 0,
+        ..Options::default()
+    };
+    bencher.bench_local(|| run(&options));
 }

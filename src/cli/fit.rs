@@ -1,7 +1,7 @@
 use super::EXIT_USAGE;
-use model_tool::fit::bounded_lm::Settings;
 use model_tool::fit::objective::Kind;
 use model_tool::fit::selection::select;
+use model_tool::fit::{Options, Progress};
 use model_tool::format::patch::{MuscleParameter, ParameterChange, patch_muscle_parameters};
 use model_tool::report::fit::{to_json, to_tables};
 use std::path::{Path, PathBuf};
@@ -40,6 +40,27 @@ pub struct Args {
     /// Write the model even when the solver did not converge.
     #[arg(long)]
     allow_unconverged: bool,
+    /// The parameters fitted, of every muscle: `lom` (optimal fibre length), `lst` (tendon
+    /// slack length), comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "lom,lst")]
+    params: Vec<Param>,
+    /// Solver runs after the first, each from the best point so far with every parameter
+    /// kicked by up to ±15 %.
+    #[arg(long, default_value_t = Options::default().restarts)]
+    restarts: usize,
+    /// Seed of the kicks: the same seed gives the same fit, byte for byte.
+    #[arg(long, default_value_t = Options::default().seed)]
+    seed: u64,
+    /// Also write the run's tables (fit.txt), JSON (fit.json), the fitted model's exercises
+    /// (exercises.csv) and postures (poses.csv) into this directory (created if missing).
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Param {
+    Lom,
+    Lst,
 }
 
 fn default_output(model: &Path) -> PathBuf {
@@ -77,14 +98,47 @@ pub fn run(args: Args) -> ExitCode {
         );
         return ExitCode::from(1);
     }
-    let fit =
-        match model_tool::fit::fit(&model, &targets, &fitted, args.gravity, Settings::default()) {
-            Ok(f) => f,
-            Err(e) => {
-                eprintln!("{}: error: {e}", args.model.display());
-                return ExitCode::from(1);
-            }
+    let mut parameters: Vec<Kind> = Vec::new();
+    for p in &args.params {
+        let kind = match p {
+            Param::Lom => Kind::OptimalFiberLength,
+            Param::Lst => Kind::TendonSlackLength,
         };
+        if !parameters.contains(&kind) {
+            parameters.push(kind);
+        }
+    }
+    let options = Options {
+        restarts: args.restarts,
+        seed: args.seed,
+        parameters,
+        ..Options::default()
+    };
+    let bar = progress_bar(options.restarts + 1);
+    let mut report_progress = |p: Progress| {
+        if let Some(bar) = &bar {
+            bar.set_position(p.run as u64);
+            bar.set_message(format!("best cost {:.5}", p.best_cost));
+        }
+    };
+    let result = model_tool::fit::fit(
+        &model,
+        &targets,
+        &fitted,
+        args.gravity,
+        &options,
+        &mut report_progress,
+    );
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let fit = match result {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("{}: error: {e}", args.model.display());
+            return ExitCode::from(1);
+        }
+    };
     if !fit.outcome.converged && !args.allow_unconverged {
         eprintln!(
             "{}: error: the fit did not converge in {} iterations (Σ|error| {:.1} %); nothing written (--allow-unconverged writes it anyway)",
@@ -128,9 +182,67 @@ pub fn run(args: Args) -> ExitCode {
         eprintln!("{}: error: cannot write: {e}", out.display());
         return ExitCode::from(EXIT_USAGE);
     }
+    let tables = to_tables(&model, &fit);
+    let json = to_json(&model, &fit);
+    if let Some(dir) = &args.report
+        && let Err(code) = write_report(dir, &fit, &tables, &json)
+    {
+        return code;
+    }
     let report = match args.format {
-        Format::Table => to_tables(&model, &fit),
-        Format::Json => to_json(&model, &fit),
+        Format::Table => tables,
+        Format::Json => json,
     };
     super::emit(None, &report)
+}
+
+/// A bar on stderr counting the solver runs, when stderr is a terminal.
+fn progress_bar(runs: usize) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(runs as u64);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("fit {bar:30} run {pos}/{len} {msg} [{elapsed}]")
+    {
+        bar.set_style(style);
+    }
+    Some(bar)
+}
+
+/// The run's files in `dir`, each written atomically.
+fn write_report(
+    dir: &Path,
+    fit: &model_tool::fit::Fit,
+    tables: &str,
+    json: &str,
+) -> Result<(), ExitCode> {
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        eprintln!(
+            "{}: error: cannot create the report directory: {e}",
+            dir.display()
+        );
+        return Err(ExitCode::from(EXIT_USAGE));
+    }
+    let files = [
+        ("fit.txt", tables.to_string()),
+        ("fit.json", json.to_string()),
+        (
+            "exercises.csv",
+            model_tool::report::simulation::to_csv(&fit.model, &fit.fitted),
+        ),
+        (
+            "poses.csv",
+            model_tool::report::simulation::to_poses_csv(&fit.model, &fit.fitted),
+        ),
+    ];
+    for (name, text) in files {
+        let path = dir.join(name);
+        if let Err(e) = model_tool::output::write_atomic(&path, text.as_bytes()) {
+            eprintln!("{}: error: cannot write: {e}", path.display());
+            return Err(ExitCode::from(EXIT_USAGE));
+        }
+    }
+    Ok(())
 }

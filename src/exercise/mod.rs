@@ -234,7 +234,11 @@ impl<'a> Simulator<'a> {
         Err(first_reason.unwrap_or_default())
     }
 
-    fn posture(&self, target: &Target, protocol: usize) -> Result<Posture<'_>, ExerciseError> {
+    pub(crate) fn posture(
+        &self,
+        target: &Target,
+        protocol: usize,
+    ) -> Result<Posture<'_>, ExerciseError> {
         Posture::new(
             self.model,
             &self.solver,

@@ -28,8 +28,11 @@ pub struct Outcome {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
     pub max_iterations: usize,
-    /// Stop when an accepted step lowers the cost by less than this fraction.
+    /// Stop when the last `window` accepted steps together lowered the cost by less than this
+    /// fraction (a single step's gain says little where the cost carries the posture search's
+    /// rounding noise).
     pub cost_tolerance: f64,
+    pub window: usize,
     /// Stop when the projected gradient, scaled by each variable's range, is below this.
     pub gradient_tolerance: f64,
 }
@@ -38,7 +41,8 @@ impl Default for Settings {
     fn default() -> Self {
         Settings {
             max_iterations: 200,
-            cost_tolerance: 1e-12,
+            cost_tolerance: 1e-6,
+            window: 5,
             gradient_tolerance: 1e-10,
         }
     }
@@ -75,6 +79,8 @@ pub fn minimize(
     let mut lambda = 1e-3;
     let mut converged = false;
     let mut iterations = 0;
+    // Costs after each accepted step, the newest last (the start first).
+    let mut history = vec![cost];
     while iterations < settings.max_iterations {
         iterations += 1;
         let g = j.transpose() * &r;
@@ -116,15 +122,19 @@ pub fn minimize(
             match evaluate(trial.as_slice()) {
                 Some((tr, tj)) if 0.5 * tr.norm_squared() < cost => {
                     let new_cost = 0.5 * tr.norm_squared();
-                    let reduction = (cost - new_cost) / cost.max(f64::MIN_POSITIVE);
                     x = trial;
                     r = tr;
                     j = tj;
                     cost = new_cost;
+                    history.push(cost);
                     lambda = (lambda / 3.0).max(1e-12);
                     accepted = true;
-                    if reduction < settings.cost_tolerance {
-                        converged = true;
+                    if history.len() > settings.window {
+                        let before = history[history.len() - 1 - settings.window];
+                        if (before - cost) / before.max(f64::MIN_POSITIVE) < settings.cost_tolerance
+                        {
+                            converged = true;
+                        }
                     }
                     break;
                 }

@@ -1,16 +1,69 @@
 //! The parameter fit (design §4.7): Lom and Lst of every muscle so that the simulated maximal
 //! exercise forces match the measured ones, each evaluation re-finding every exercise's
-//! maximal-force posture.
+//! maximal-force posture along its (once traced) posture family.
+//!
+//! Global strategy: bounded Levenberg–Marquardt from the model's values, then `restarts` more
+//! runs, each from the best point so far with every parameter kicked by a uniform random factor
+//! within ±`kick` (a seeded xorshift generator: the same seed gives the same fit). The cost has
+//! kinks where an exercise's winning posture switches between local maxima of its family, and
+//! a local solver stalls at them; the kicks get it past (docs/fit.md has the figures).
 
 pub mod bounded_lm;
 pub mod objective;
+pub mod random;
 pub mod selection;
 
+use crate::exercise::{ExerciseResult, Simulator};
 use crate::format::targets::Target;
 use crate::model::Model;
 use crate::report::simulation::{Simulation, SimulationError};
 use bounded_lm::{Outcome, Settings, minimize};
-use objective::{Variable, residuals, set, values, variables};
+use objective::{Kind, Variable, residuals, set, values, variables};
+use random::XorShift;
+
+/// How to fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    pub solver: Settings,
+    /// Runs after the first, each from a kicked copy of the best point so far.
+    pub restarts: usize,
+    pub seed: u64,
+    /// Largest relative change of a parameter in a kick.
+    pub kick: f64,
+    /// The parameter kinds fitted (of every muscle).
+    pub parameters: Vec<Kind>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            solver: Settings::default(),
+            restarts: 8,
+            seed: 1,
+            kick: 0.15,
+            parameters: vec![Kind::OptimalFiberLength, Kind::TendonSlackLength],
+        }
+    }
+}
+
+/// One solver run: where it started (0 = the model's values) and how it ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    pub cost: f64,
+    pub iterations: usize,
+    pub evaluations: usize,
+    pub converged: bool,
+}
+
+/// Progress, reported after every evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// The run under way (0 = the first) and how many there are.
+    pub run: usize,
+    pub runs: usize,
+    /// The best cost so far over all runs.
+    pub best_cost: f64,
+}
 
 /// A finished fit: the model with the fitted values, and the simulations before and after.
 #[derive(Clone, Debug)]
@@ -21,42 +74,110 @@ pub struct Fit {
     pub fitted_exercises: Vec<usize>,
     pub initial: Simulation,
     pub fitted: Simulation,
+    /// The best run's outcome.
     pub outcome: Outcome,
+    /// Every run, in order.
+    pub runs: Vec<Run>,
+    pub options: Options,
 }
 
-/// Fits every muscle's Lom and Lst to the exercises `fitted` (indices into `targets`); all
-/// targets are simulated and reported.
+impl Fit {
+    pub fn iterations(&self) -> usize {
+        self.runs.iter().map(|r| r.iterations).sum()
+    }
+    pub fn evaluations(&self) -> usize {
+        self.runs.iter().map(|r| r.evaluations).sum()
+    }
+}
+
+/// Fits the chosen parameters of every muscle to the exercises `fitted` (indices into
+/// `targets`); all targets are simulated and reported.
 pub fn fit(
     model: &Model,
     targets: &[Target],
     fitted: &[usize],
     gravity: bool,
-    settings: Settings,
+    options: &Options,
+    progress: &mut dyn FnMut(Progress),
 ) -> Result<Fit, SimulationError> {
     let initial = Simulation::run(model, targets, gravity)?;
-    let vars = variables(model);
-    let x0 = values(model, &vars);
+    let vars: Vec<Variable> = variables(model)
+        .into_iter()
+        .filter(|v| options.parameters.contains(&v.kind))
+        .collect();
     let (lo, hi): (Vec<f64>, Vec<f64>) = vars.iter().map(|v| (v.min, v.max)).unzip();
-    let fitted_targets: Vec<Target> = fitted.iter().map(|&i| targets[i].clone()).collect();
     // The posture families do not depend on the muscle parameters: traced once, each
-    // evaluation re-finds the maxima along them.
-    let families = Simulation::families(model, &fitted_targets, gravity)?;
-    let all: Vec<usize> = (0..fitted_targets.len()).collect();
+    // evaluation re-finds the maxima along them. Every target is simulated in the objective
+    // (its penalties watch them all); only the fitted ones have force residuals.
+    let families = Simulation::families(model, targets, gravity)?;
+    let in_fit: Vec<bool> = (0..targets.len()).map(|i| fitted.contains(&i)).collect();
     let mut work = model.clone();
-    let fitted_exercises = fitted.to_vec();
-    let outcome = minimize(&x0, &lo, &hi, settings, |x| {
-        set(&mut work, &vars, x);
-        let s = Simulation::run_on(&work, &families, gravity).ok()?;
-        Some(residuals(&work, &s, &all, &vars))
-    });
+    let runs_total = 1 + options.restarts;
+    let mut best: Option<Outcome> = None;
+    let mut runs = Vec::with_capacity(runs_total);
+    let mut random = XorShift::new(options.seed);
+    // The runs: the model's values, the kicked restarts, and, when the best run stopped on its
+    // iteration limit, one more from where it stopped (a polish, unkicked).
+    let mut run = 0;
+    loop {
+        let polish = run >= runs_total;
+        if polish && best.as_ref().is_none_or(|b| b.converged) || run > runs_total {
+            break;
+        }
+        let start: Vec<f64> = match &best {
+            None => values(model, &vars),
+            Some(b) if polish => b.x.clone(),
+            Some(b) => b
+                .x
+                .iter()
+                .zip(vars.iter())
+                .map(|(x, v)| (x * (1.0 + options.kick * random.symmetric())).clamp(v.min, v.max))
+                .collect(),
+        };
+        let best_cost = best.as_ref().map_or(f64::INFINITY, |b| b.cost);
+        let mut run_best = f64::INFINITY;
+        let outcome = minimize(&start, &lo, &hi, options.solver, |x| {
+            set(&mut work, &vars, x);
+            let sim = Simulator::new(&work, gravity).ok()?;
+            let exercises: Vec<ExerciseResult> = families
+                .iter()
+                .map(|f| sim.maximum(f))
+                .collect::<Result<_, _>>()
+                .ok()?;
+            let (r, j) = residuals(&work, &exercises, &in_fit, &vars);
+            run_best = run_best.min(0.5 * r.norm_squared());
+            progress(Progress {
+                run,
+                runs: runs_total.max(run + 1),
+                best_cost: best_cost.min(run_best),
+            });
+            Some((r, j))
+        });
+        runs.push(Run {
+            cost: outcome.cost,
+            iterations: outcome.iterations,
+            evaluations: outcome.evaluations,
+            converged: outcome.converged,
+        });
+        if best
+            .as_ref()
+            .is_none_or(|b| outcome.cost < b.cost || polish)
+        {
+            best = Some(outcome);
+        }
+        run += 1;
+    }
+    let outcome = best.expect("at least one run");
     set(&mut work, &vars, &outcome.x);
-    let fitted = Simulation::run(&work, targets, gravity)?;
+    let simulated = Simulation::run(&work, targets, gravity)?;
     Ok(Fit {
         model: work,
         variables: vars,
-        fitted_exercises,
+        fitted_exercises: fitted.to_vec(),
         initial,
-        fitted,
+        fitted: simulated,
         outcome,
+        runs,
+        options: options.clone(),
     })
 }

@@ -1,27 +1,58 @@
 //! The fit's objective as residuals with their exact Jacobian.
 //!
-//! Residuals: √w_e·(F_e − T_e)/T_e for each fitted exercise, where F_e is the maximal force at
-//! the exercise's own optimal posture (re-found at every evaluation); then, for each fitted
-//! exercise and muscle, PENALTY·(l̃ − clamp(l̃, 0.5, 1.5)): zero while the fibre stays within
-//! half an optimal length of Lom, growing linearly (quadratically in the cost) beyond.
+//! Residuals, in this order, over every exercise simulated (the fitted ones and the others):
+//! - √w_e·(F_e − T_e)/T_e for each fitted exercise (zero for the others), where F_e is the
+//!   maximal force at the exercise's own optimal posture (re-found at every evaluation);
+//! - for each exercise and muscle, PENALTY·max(0, l̃ − 1.5) (passive force kept
+//!   realistic), and for an active muscle also PENALTY·ramp(gain)·min(0, l̃ − 0.5) (kept on
+//!   the active part of the force–length curve; an inactive muscle short of the band is slack
+//!   and carries nothing; the ramp from gain 0.01 to 0.05 keeps the cost continuous where a gain
+//!   crosses the activation threshold);
+//! - for each muscle, MEAN_PENALTY·(l̄ − clamp(l̄, 0.65, 1.35)) on its mean normalised fibre
+//!   length over the exercises (the thesis's Table 10 ratio), so that no muscle works on
+//!   average far from its optimal length (the band sits 0.05 inside the 0.6–1.4 the thesis
+//!   reports its optimum within, because a soft penalty lets the mean overshoot its band a
+//!   little).
+//!
+//! The penalties watch every exercise, not only the fitted ones: they are about the fitted
+//! model being plausible wherever it is used (fitting elevation and depression alone let the
+//! protraction postures' passive forces grow to 100 times the measured forces).
+//!
+//! Each is zero inside its band and grows linearly (quadratically in the cost) beyond.
 //!
 //! Derivatives: ∂F_e/∂p by the envelope theorem (src/exercise/gradient.rs), exact. For the
-//! penalty rows the fibre length's derivative is taken at the held posture; where a penalty is
-//! active its posture dependence through q*(p) is left out (the posture maximises the force,
-//! not the penalty), which only slows the solver there, never misleads its acceptance test
-//! (steps are accepted on the true cost).
+//! penalty rows the fibre length's derivative is taken at the held posture: at an interior
+//! maximum the posture also slides along its family as the parameters move, which this leaves
+//! out. Tried: a second-difference estimate of that slide (dσ*/dp = −F_σp/F_σσ) was only good
+//! to 2–30 % (the force is once differentiable along the family, its curvature jumping where a
+//! path's obstacle contact changes) and gave higher final costs with the restarts (seed 1:
+//! 0.052 against 0.032), so the solver steers by the held-posture derivative and accepts steps
+//! on the true cost.
 
 use crate::exercise::gradient::force_gradient;
+use crate::exercise::{ExerciseResult, NEGLIGIBLE_GAIN};
 use crate::format::targets::Target;
 use crate::model::{Model, Muscle, Parameter};
 use crate::muscle::ForceDerivatives;
-use crate::report::simulation::Simulation;
 use nalgebra::{DMatrix, DVector};
 
 /// Weight of a fibre-length excursion beyond ±0.5 Lom against a relative force error.
 pub const PENALTY: f64 = 1.0;
 /// The band of normalised fibre lengths the penalty leaves free.
 pub const FREE_FIBRE: (f64, f64) = (0.5, 1.5);
+/// Weight of a muscle's mean normalised fibre length beyond its band.
+pub const MEAN_PENALTY: f64 = 10.0;
+/// The band of mean normalised fibre lengths the penalty leaves free.
+pub const FREE_MEAN_FIBRE: (f64, f64) = (0.65, 1.35);
+
+/// Gains (N/N) over which the short-fibre penalty of an active muscle ramps in: from the
+/// activation threshold to full weight.
+pub const ACTIVE_RAMP: (f64, f64) = (NEGLIGIBLE_GAIN, 0.05);
+
+/// 0 below the ramp, 1 above, linear between: how much a muscle's short-fibre penalty counts.
+fn active_weight(gain: f64) -> f64 {
+    ((gain - ACTIVE_RAMP.0) / (ACTIVE_RAMP.1 - ACTIVE_RAMP.0)).clamp(0.0, 1.0)
+}
 
 /// Which parameter a variable is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -100,40 +131,80 @@ pub fn set(model: &mut Model, variables: &[Variable], x: &[f64]) {
     }
 }
 
-/// Residuals and Jacobian of `simulation` (of `model` at `variables`' values) for the
-/// exercises `fitted` (indices into the simulation's exercises).
+/// Residuals and Jacobian of the exercises' results (of `model` at `variables'` values). Only
+/// the exercises marked in `fitted` have a force residual (a zero row otherwise); the
+/// fibre-length penalties watch every exercise, since the fitted model is meant for all of
+/// them.
 pub fn residuals(
     model: &Model,
-    simulation: &Simulation,
-    fitted: &[usize],
+    exercises: &[ExerciseResult],
+    fitted: &[bool],
     variables: &[Variable],
 ) -> (DVector<f64>, DMatrix<f64>) {
     let muscles = model.muscles.len();
-    let rows = fitted.len() * (1 + muscles);
+    let n = exercises.len();
+    let rows = n * (1 + muscles) + muscles;
     let mut r = DVector::zeros(rows);
     let mut j = DMatrix::zeros(rows, variables.len());
-    for (k, &e) in fitted.iter().enumerate() {
-        let result = &simulation.exercises[e];
+    // Per muscle: the mean normalised fibre length and its derivative per variable.
+    let mut mean = vec![0.0; muscles];
+    let mut mean_derivative = DMatrix::<f64>::zeros(muscles, variables.len());
+    let share = 1.0 / n.max(1) as f64;
+    for (k, result) in exercises.iter().enumerate() {
         let target: &Target = &result.target;
         let w = target.weight.sqrt() / target.force;
         let gradient = force_gradient(model, result);
-        r[k] = w * (result.force - target.force);
-        for (c, v) in variables.iter().enumerate() {
-            j[(k, c)] = w * v.kind.derivatives(&gradient[v.muscle]).0;
+        if fitted[k] {
+            r[k] = w * (result.force - target.force);
+            for (c, v) in variables.iter().enumerate() {
+                j[(k, c)] = w * v.kind.derivatives(&gradient[v.muscle]).0;
+            }
         }
+        // dl̃_i/dp_c at the held posture: the muscle's own parameters only.
+        let fibre = |i: usize, c: usize| {
+            let v = &variables[c];
+            if v.muscle == i {
+                v.kind.derivatives(&gradient[i]).1
+            } else {
+                0.0
+            }
+        };
         for (i, at) in result.muscles.iter().enumerate() {
-            let row = fitted.len() + k * muscles + i;
             let l = at.state.normalized_fiber_length;
-            let excess = l - l.clamp(FREE_FIBRE.0, FREE_FIBRE.1);
-            if excess == 0.0 {
+            mean[i] += share * l;
+            for c in 0..variables.len() {
+                mean_derivative[(i, c)] += share * fibre(i, c);
+            }
+            // Long, any muscle's passive force would be unrealistic. Short, only an active
+            // one matters (an inactive one is slack and carries nothing); its weight ramps in
+            // with the gain so that a gain crossing the activation threshold does not make
+            // the cost jump.
+            let (excess, weight) = if l > FREE_FIBRE.1 {
+                (l - FREE_FIBRE.1, PENALTY)
+            } else if l < FREE_FIBRE.0 {
+                (l - FREE_FIBRE.0, PENALTY * active_weight(at.gain))
+            } else {
+                (0.0, 0.0)
+            };
+            if excess == 0.0 || weight == 0.0 {
                 continue;
             }
-            r[row] = PENALTY * excess;
-            for (c, v) in variables.iter().enumerate() {
-                if v.muscle == i {
-                    j[(row, c)] = PENALTY * v.kind.derivatives(&gradient[i]).1;
-                }
+            let row = n + k * muscles + i;
+            r[row] = weight * excess;
+            for c in 0..variables.len() {
+                j[(row, c)] = weight * fibre(i, c);
             }
+        }
+    }
+    for (i, &l) in mean.iter().enumerate() {
+        let excess = l - l.clamp(FREE_MEAN_FIBRE.0, FREE_MEAN_FIBRE.1);
+        if excess == 0.0 {
+            continue;
+        }
+        let row = n * (1 + muscles) + i;
+        r[row] = MEAN_PENALTY * excess;
+        for c in 0..variables.len() {
+            j[(row, c)] = MEAN_PENALTY * mean_derivative[(i, c)];
         }
     }
     (r, j)

@@ -1,10 +1,10 @@
 //! A fit's results: the JSON (the simulate JSON of the fitted state plus the fit's own fields)
-//! and the tables (the thesis's Tables 5–8 and 10 for the run, initial beside fitted, then the
-//! fitted model's simulate tables).
+//! and the tables (the thesis's Tables 5–10 for the run, initial beside fitted, then the fitted
+//! model's simulate tables).
 
-use super::simulation::error_pct;
+use super::simulation::{Simulation, error_pct};
 use crate::fit::Fit;
-use crate::fit::objective::Kind;
+use crate::fit::objective::{Kind, variables};
 use crate::model::Model;
 use std::fmt::Write;
 
@@ -13,10 +13,28 @@ fn at_bound(x: f64, min: f64, max: f64) -> bool {
     x <= min || x >= max
 }
 
+fn key(kind: Kind) -> &'static str {
+    match kind {
+        Kind::OptimalFiberLength => "optimal_fiber_length_m",
+        Kind::TendonSlackLength => "tendon_slack_length_m",
+    }
+}
+
+/// Whether `kind` of muscle `muscle` was fitted, and if so whether it ended on a bound.
+fn fitted_at_bound(f: &Fit, muscle: usize, kind: Kind) -> Option<bool> {
+    f.variables
+        .iter()
+        .zip(&f.outcome.x)
+        .find(|(v, _)| v.muscle == muscle && v.kind == kind)
+        .map(|(v, x)| at_bound(*x, v.min, v.max))
+}
+
 /// The fit's JSON (issue 6): `simulate`'s JSON of the final state plus the initial error, the
-/// iterations, convergence, and every muscle's parameters.
+/// runs, convergence, and every muscle's parameters (a parameter not fitted has
+/// `"fitted_parameter": false` and its fitted value equal to its initial one).
 pub fn to_json_value(initial_model: &Model, f: &Fit) -> serde_json::Value {
     let mut v = super::simulation::to_json_value(&f.model, &f.fitted);
+    let all = variables(initial_model);
     let parameters: Vec<serde_json::Value> = f
         .model
         .muscles
@@ -26,18 +44,15 @@ pub fn to_json_value(initial_model: &Model, f: &Fit) -> serde_json::Value {
             let initial = &initial_model.muscles[i];
             let mut entry = serde_json::json!({ "muscle": m.name });
             let mut bound = false;
-            for (var, x) in f.variables.iter().zip(&f.outcome.x) {
-                if var.muscle != i {
-                    continue;
-                }
-                bound |= at_bound(*x, var.min, var.max);
-                let key = match var.kind {
-                    Kind::OptimalFiberLength => "optimal_fiber_length_m",
-                    Kind::TendonSlackLength => "tendon_slack_length_m",
-                };
-                let init = var.kind.of(initial).value;
-                entry[key] = serde_json::json!({
-                    "initial": init, "fitted": x, "min": var.min, "max": var.max
+            for var in all.iter().filter(|v| v.muscle == i) {
+                let state = fitted_at_bound(f, i, var.kind);
+                bound |= state == Some(true);
+                entry[key(var.kind)] = serde_json::json!({
+                    "initial": var.kind.of(initial).value,
+                    "fitted": var.kind.of(m).value,
+                    "min": var.min,
+                    "max": var.max,
+                    "fitted_parameter": state.is_some(),
                 });
             }
             entry["max_isometric_force_n"] = serde_json::json!({
@@ -48,9 +63,20 @@ pub fn to_json_value(initial_model: &Model, f: &Fit) -> serde_json::Value {
         })
         .collect();
     v["initial_total_abs_error_pct"] = serde_json::json!(f.initial.total_abs_error_pct());
-    v["iterations"] = serde_json::json!(f.outcome.iterations);
-    v["evaluations"] = serde_json::json!(f.outcome.evaluations);
+    v["iterations"] = serde_json::json!(f.iterations());
+    v["evaluations"] = serde_json::json!(f.evaluations());
     v["converged"] = serde_json::json!(f.outcome.converged);
+    v["seed"] = serde_json::json!(f.options.seed);
+    v["runs"] = serde_json::json!(
+        f.runs
+            .iter()
+            .map(|r| serde_json::json!({
+                "cost": r.cost, "iterations": r.iterations,
+                "evaluations": r.evaluations, "converged": r.converged
+            }))
+            .collect::<Vec<_>>()
+    );
+    v["cost"] = serde_json::json!(f.outcome.cost);
     v["fitted_exercises"] = serde_json::json!(
         f.fitted_exercises
             .iter()
@@ -65,17 +91,88 @@ pub fn to_json(initial_model: &Model, f: &Fit) -> String {
     super::simulation::pretty(&to_json_value(initial_model, f))
 }
 
-/// Tables 5–8 and 10 of the run, then the fitted model's simulate tables.
+/// Table 9 (the thesis's scaling of the elevation/depression fit): per protocol, the factor
+/// Σ measured / Σ simulated over its exercises, applied to the exercises not fitted (the
+/// fitted ones are shown as simulated), with the errors after scaling.
+fn table9(o: &mut String, f: &Fit) {
+    let is_fitted = |name: &str| {
+        f.fitted_exercises
+            .iter()
+            .any(|&i| f.fitted.exercises[i].exercise == name)
+    };
+    let mut protocols: Vec<&str> = Vec::new();
+    for e in &f.fitted.exercises {
+        if !protocols.contains(&e.protocol.as_str()) {
+            protocols.push(&e.protocol);
+        }
+    }
+    let factor = |p: &str| {
+        let (t, s) = f
+            .fitted
+            .exercises
+            .iter()
+            .filter(|e| e.protocol == p)
+            .fold((0.0, 0.0), |(t, s), e| (t + e.target.force, s + e.force));
+        t / s
+    };
+    let _ = writeln!(
+        o,
+        "Table 9: group scale factors (Σ measured / Σ simulated per protocol), applied to the exercises not fitted"
+    );
+    for p in &protocols {
+        let _ = writeln!(o, "{:<12} {:>7.3}", p, factor(p));
+    }
+    let _ = writeln!(
+        o,
+        "{:<10} {:>10} {:>10} {:>10} {:>9}",
+        "exercise", "measured", "simulated", "scaled", "error"
+    );
+    let (mut total_t, mut total_s, mut total_scaled, mut total_error) = (0.0, 0.0, 0.0, 0.0);
+    for e in &f.fitted.exercises {
+        let scaled = if is_fitted(&e.exercise) {
+            e.force
+        } else {
+            e.force * factor(&e.protocol)
+        };
+        let error = (scaled - e.target.force) / e.target.force * 100.0;
+        total_t += e.target.force;
+        total_s += e.force;
+        total_scaled += scaled;
+        total_error += error.abs();
+        let _ = writeln!(
+            o,
+            "{:<10} {:>10.1} {:>10.1} {:>10.1} {:>9.2}",
+            e.exercise, e.target.force, e.force, scaled, error
+        );
+    }
+    let _ = writeln!(
+        o,
+        "{:<10} {:>10.1} {:>10.1} {:>10.1} {:>9.2}\n",
+        "TOTAL", total_t, total_s, total_scaled, total_error
+    );
+}
+
+fn mean_fibre(s: &Simulation, muscle: usize) -> f64 {
+    s.exercises
+        .iter()
+        .map(|e| e.muscles[muscle].state.normalized_fiber_length)
+        .sum::<f64>()
+        / s.exercises.len().max(1) as f64
+}
+
+/// Tables 5–10 of the run, then the fitted model's simulate tables.
 pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "Fit of '{}': {} of {} exercises fitted, {} iterations, {} evaluations, {}\n",
+        "Fit of '{}': {} of {} exercises fitted; {} runs (seed {}), {} iterations, {} evaluations; best run {}\n",
         f.fitted.model,
         f.fitted_exercises.len(),
         f.fitted.exercises.len(),
-        f.outcome.iterations,
-        f.outcome.evaluations,
+        f.runs.len(),
+        f.options.seed,
+        f.iterations(),
+        f.evaluations(),
         if f.outcome.converged {
             "converged"
         } else {
@@ -105,11 +202,17 @@ pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
             error_pct(b)
         );
     }
+    let fitted_total: f64 = f
+        .fitted_exercises
+        .iter()
+        .map(|&i| error_pct(&f.fitted.exercises[i]).abs())
+        .sum();
     let _ = writeln!(
         o,
-        "TOTAL |% error|: initial {:.1}, final {:.1}\n",
+        "TOTAL |% error|: initial {:.1}, final {:.1} (over the fitted exercises {:.1})\n",
         f.initial.total_abs_error_pct(),
-        f.fitted.total_abs_error_pct()
+        f.fitted.total_abs_error_pct(),
+        fitted_total
     );
     let _ = writeln!(
         o,
@@ -123,14 +226,11 @@ pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
     for (i, m) in f.model.muscles.iter().enumerate() {
         let init = &initial_model.muscles[i];
         let mark = |kind: Kind| {
-            f.variables
-                .iter()
-                .zip(&f.outcome.x)
-                .find(|(v, _)| v.muscle == i && v.kind == kind)
-                .map_or(
-                    " ",
-                    |(v, x)| if at_bound(*x, v.min, v.max) { "*" } else { " " },
-                )
+            if fitted_at_bound(f, i, kind) == Some(true) {
+                "*"
+            } else {
+                " "
+            }
         };
         let _ = writeln!(
             o,
@@ -146,24 +246,19 @@ pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
             m.max_isometric_force()
         );
     }
+    o.push('\n');
+    table9(&mut o, f);
     let _ = writeln!(
         o,
-        "\nTable 10: fibre length / Lom, mean over the exercises (initial, final)"
+        "Table 10: fibre length / Lom, mean over the exercises (initial, final)"
     );
     for (i, m) in f.model.muscles.iter().enumerate() {
-        let mean = |s: &crate::report::simulation::Simulation| {
-            s.exercises
-                .iter()
-                .map(|e| e.muscles[i].state.normalized_fiber_length)
-                .sum::<f64>()
-                / s.exercises.len().max(1) as f64
-        };
         let _ = writeln!(
             o,
             "{:<10} {:>6.2} {:>6.2}",
             m.name,
-            mean(&f.initial),
-            mean(&f.fitted)
+            mean_fibre(&f.initial, i),
+            mean_fibre(&f.fitted, i)
         );
     }
     o.push('\n');
