@@ -177,3 +177,112 @@ fn bad_requests_write_nothing() {
         std::fs::read(root("models/shoulder_girdle.xml")).unwrap()
     );
 }
+
+#[test]
+fn params_restarts_and_report_do_what_they_say() {
+    let dir = scratch("params");
+    let model = dir.join("girdle.xml");
+    let report = dir.join("report");
+    let out = tool(&[
+        "fit",
+        model.to_str().unwrap(),
+        TARGETS,
+        "--params",
+        "lom",
+        "--restarts",
+        "0",
+        "--format",
+        "json",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // No progress bar or chatter when stderr is not a terminal.
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let fit: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(fit["runs"].as_array().unwrap().len(), 1);
+    for p in fit["parameters"].as_array().unwrap() {
+        let lst = &p["tendon_slack_length_m"];
+        assert_eq!(lst["fitted_parameter"], false);
+        assert_eq!(lst["fitted"], lst["initial"]);
+        assert_eq!(p["optimal_fiber_length_m"]["fitted_parameter"], true);
+    }
+    // Only Lom lines change.
+    let input = std::fs::read_to_string(root("models/shoulder_girdle.xml")).unwrap();
+    let text = std::fs::read_to_string(dir.join("girdle.fitted.xml")).unwrap();
+    let changed: Vec<&str> = input
+        .lines()
+        .zip(text.lines())
+        .filter(|(a, b)| a != b)
+        .map(|(a, _)| a)
+        .collect();
+    assert!(!changed.is_empty());
+    assert!(
+        changed.iter().all(|l| l.contains("<optimal_fiber_length")),
+        "{changed:?}"
+    );
+    // The report directory: the same JSON as stdout, the tables, and the fitted model's
+    // exercises and postures.
+    assert_eq!(std::fs::read(report.join("fit.json")).unwrap(), out.stdout);
+    let tables = std::fs::read_to_string(report.join("fit.txt")).unwrap();
+    assert!(tables.contains("Table 9:") && tables.contains("Table 10:"));
+    for csv in ["exercises.csv", "poses.csv"] {
+        let text = std::fs::read_to_string(report.join(csv)).unwrap();
+        assert!(text.lines().count() >= 13, "{csv}: {text}");
+    }
+}
+
+#[test]
+fn an_unconverged_fit_writes_nothing_unless_allowed() {
+    let dir = scratch("unconverged");
+    let model = dir.join("girdle.xml");
+    let m = model.to_str().unwrap();
+    let args = [
+        "fit",
+        m,
+        TARGETS,
+        "--restarts",
+        "0",
+        "--max-iterations",
+        "2",
+    ];
+    let out = tool(&args);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("did not converge") && err.contains("nothing written"),
+        "{err}"
+    );
+    assert!(!dir.join("girdle.fitted.xml").exists());
+    let out = tool(&[&args[..], &["--allow-unconverged"]].concat());
+    assert!(out.status.success());
+    assert!(dir.join("girdle.fitted.xml").exists());
+}
+
+#[test]
+fn a_target_posture_the_model_cannot_reach_is_an_error() {
+    let dir = scratch("unreachable");
+    let model = dir.join("girdle.xml");
+    let bad = dir.join("targets.csv");
+    std::fs::write(
+        &bad,
+        "exercise,protocol,force_n,elevation_rad,protraction_rad\nelev_lo,elevation,1331.5,1.2,0\n",
+    )
+    .unwrap();
+    let out = tool(&["fit", model.to_str().unwrap(), bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("elev_lo") && err.contains("no posture meets the targets"),
+        "{err}"
+    );
+    assert!(!dir.join("girdle.fitted.xml").exists());
+}

@@ -314,3 +314,64 @@ fn no_path_passes_through_the_thorax_at_the_default_pose_or_the_12_postures() {
         .fold(0.0, f64::max);
     assert!(deepest > 0.02, "straight ltdt dips only {deepest}");
 }
+
+/// The traced posture families (src/exercise/family.rs): every point meets the posture
+/// equations, each end lies exactly on the range bound that ends it, and the trace goes round
+/// the folds where the family coordinate turns back (the parameterisation by one coordinate
+/// that broke there made the maximal force jump, docs/fit.md).
+#[test]
+fn each_posture_family_is_traced_round_its_folds_to_its_range_ends() {
+    use model_tool::exercise::family::End;
+    let (m, _) = simulated();
+    let sim = Simulator::new(m, false).unwrap();
+    let mut reference = Frames::new(m);
+    reference.update(m, &sim.solver.default_pose);
+    let mut folds = 0;
+    for t in &targets(m) {
+        let family = sim.family(t).unwrap();
+        let protocol = m.protocol_index(&t.protocol).unwrap();
+        let posture = Posture::new(
+            m,
+            &sim.solver,
+            &reference,
+            &m.protocols[protocol],
+            t.elevation,
+            t.protraction,
+        )
+        .unwrap();
+        let points = &family.trace.points;
+        assert!(points.len() > 10, "{}: {} points", t.exercise, points.len());
+        for p in points {
+            assert!(
+                posture.residuals(&p.q).amax() <= 1e-12,
+                "{}: a traced point misses the equations",
+                t.exercise
+            );
+            assert!(posture.check(&p.q).is_ok(), "{}", t.exercise);
+        }
+        for (end, p) in family
+            .trace
+            .ends
+            .iter()
+            .zip([&points[0], points.last().unwrap()])
+        {
+            let End::Range(c, bound) = end else {
+                panic!("{}: the family ends otherwise: {end:?}", t.exercise)
+            };
+            assert_eq!(p.q[*c], *bound, "{}", t.exercise);
+        }
+        // A fold: the family coordinate's share of the tangent changes sign.
+        let turns = points
+            .windows(2)
+            .filter(|w| w[0].tangent[0] * w[1].tangent[0] < 0.0)
+            .count();
+        if turns > 0 {
+            folds += 1;
+        }
+    }
+    eprintln!("{folds} of 12 families fold back in their family coordinate");
+    assert!(
+        folds > 0,
+        "no family folds: the test no longer covers the folds"
+    );
+}

@@ -51,6 +51,9 @@ pub struct Args {
     /// Seed of the kicks: the same seed gives the same fit, byte for byte.
     #[arg(long, default_value_t = Options::default().seed)]
     seed: u64,
+    /// The most iterations of one solver run.
+    #[arg(long, default_value_t = Options::default().solver.max_iterations)]
+    max_iterations: usize,
     /// Also write the run's tables (fit.txt), JSON (fit.json), the fitted model's exercises
     /// (exercises.csv) and postures (poses.csv) into this directory (created if missing).
     #[arg(long)]
@@ -108,12 +111,13 @@ pub fn run(args: Args) -> ExitCode {
             parameters.push(kind);
         }
     }
-    let options = Options {
+    let mut options = Options {
         restarts: args.restarts,
         seed: args.seed,
         parameters,
         ..Options::default()
     };
+    options.solver.max_iterations = args.max_iterations;
     let bar = progress_bar(options.restarts + 1);
     let mut report_progress = |p: Progress| {
         if let Some(bar) = &bar {
