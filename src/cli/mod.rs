@@ -1,5 +1,6 @@
 //! Subcommands. Exit codes: 0 success, 1 the input is invalid or the job failed, 2 usage or I/O.
 
+mod export;
 mod fit;
 mod import;
 mod inspect;
@@ -33,6 +34,9 @@ enum Command {
     /// Fit every muscle's Lom and Lst to the measured strengths; write the model back with only
     /// those numbers changed.
     Fit(fit::Args),
+    /// Write the model for other tools: OpenSim 4.6 .osim, JSON, or a CSV of the muscle
+    /// parameters.
+    Export(export::Args),
 }
 
 /// Output format of commands that print results.
@@ -50,6 +54,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Import(a) => import::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Fit(a) => fit::run(a),
+        Command::Export(a) => export::run(a),
     }
 }
 

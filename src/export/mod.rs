@@ -1,3 +1,5 @@
-//! Other tools' formats.
+//! Other tools' formats: OpenSim 4.6 `.osim`, the model as JSON, the muscle parameters as CSV.
 
+pub mod csv;
+pub mod json;
 pub mod osim;

@@ -4,30 +4,119 @@
 //! into its mass, mass centre and inertia exactly, by the parallel-axis theorem); every joint a
 //! `CustomJoint` with the same rotation axes in the same order (OpenSim's `SpatialTransform`
 //! rotations are body-fixed, as ours); coordinates keep their names, defaults and ranges;
-//! markers go to the `MarkerSet`; muscles become `Thelen2003Muscle`s with Fom, Lom, Lst and the
-//! pennation angle. Paths without obstacles are `GeometryPath`s; a single cylinder or sphere is
-//! a `Scholz2015GeometryPath` over a `ContactCylinder` / `ContactSphere` (exact geodesics in
-//! OpenSim), its contact hint taken from our own path at the default pose.
+//! markers go to the `MarkerSet`; muscles become `Thelen2003Muscle`s (or
+//! `Millard2012EquilibriumMuscle`s) with Fom, Lom, Lst and the pennation angle. Paths without
+//! obstacles are `GeometryPath`s. Obstacles, `Wrap::Scholz`: a `Scholz2015GeometryPath` over
+//! `ContactCylinder`s / `ContactSphere`s (exact geodesics in OpenSim), each contact hint taken
+//! from our own path at the default pose; `Wrap::Classic`: a `GeometryPath` with `PathWrap`s
+//! over `WrapCylinder`s / `WrapSphere`s in the bodies' wrap-object sets, a cylinder's quadrant
+//! the side our path wraps at the default pose. A double cylinder is its two cylinders in order;
+//! a stub, a cylinder and a sphere at its frame.
+//!
+//! What OpenSim cannot hold is a warning (returned, for stderr) and the same text as a comment
+//! at the top of the file: the ellipsoid constraints (the coordinates are exported at the solved
+//! default pose), the protocols, the `thesis` curve set, a stub's cap, a wrap sense, and the
+//! classic wrap objects' approximations.
 
 use crate::format::write::format_number;
 use crate::kinematics::{ConstraintSolver, Frames};
-use crate::model::{Model, Obstacle};
+use crate::model::{CylinderObstacle, Model, Obstacle, ObstacleFrame};
 use crate::path::Placement;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use std::fmt::Write;
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum OsimError {
-    #[error(
-        "muscle '{muscle}': its {obstacle} has no OpenSim 4.6 counterpart in this export yet (single cylinders and spheres are exported)"
-    )]
-    Obstacle {
-        muscle: String,
-        obstacle: &'static str,
-    },
     #[error("the default pose cannot be solved: {0}")]
     DefaultPose(String),
 }
+
+/// How obstacles are exported.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Wrap {
+    /// `Scholz2015GeometryPath` on contact geometry: exact geodesics.
+    #[default]
+    Scholz,
+    /// `WrapCylinder` / `WrapSphere` with `PathWrap`: what most OpenSim models use.
+    Classic,
+}
+
+/// The OpenSim muscle class.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum MuscleClass {
+    #[default]
+    Thelen2003,
+    Millard2012,
+}
+
+impl MuscleClass {
+    fn tag(self) -> &'static str {
+        match self {
+            MuscleClass::Thelen2003 => "Thelen2003Muscle",
+            MuscleClass::Millard2012 => "Millard2012EquilibriumMuscle",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Options {
+    pub wrap: Wrap,
+    pub muscle: MuscleClass,
+}
+
+/// An export: the `.osim` text and what it could not carry over.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Osim {
+    pub text: String,
+    pub warnings: Vec<String>,
+}
+
+/// One surface of an obstacle as OpenSim sees it.
+struct Surface<'a> {
+    frame: &'a ObstacleFrame,
+    radius: f64,
+    /// A cylinder (with its drawing length), else a sphere.
+    cylinder: Option<f64>,
+}
+
+/// The surfaces an obstacle is exported as, in path order.
+fn surfaces<'a>(obstacle: &'a Obstacle) -> Vec<Surface<'a>> {
+    let cylinder = |c: &'a CylinderObstacle| Surface {
+        frame: &c.frame,
+        radius: c.radius,
+        cylinder: Some(c.length.unwrap_or(DEFAULT_LENGTH)),
+    };
+    match obstacle {
+        Obstacle::Cylinder(c) => vec![cylinder(c)],
+        Obstacle::DoubleCylinder { u, v } => vec![cylinder(u), cylinder(v)],
+        Obstacle::Sphere { frame, radius } => vec![Surface {
+            frame,
+            radius: *radius,
+            cylinder: None,
+        }],
+        Obstacle::Stub {
+            frame,
+            radius,
+            length,
+            ..
+        } => vec![
+            Surface {
+                frame,
+                radius: *radius,
+                cylinder: Some(length.unwrap_or(DEFAULT_LENGTH)),
+            },
+            Surface {
+                frame,
+                radius: *radius,
+                cylinder: None,
+            },
+        ],
+    }
+}
+
+/// A cylinder's length where the model gives none (drawing only: both tools' cylinders are
+/// infinite for wrapping... except OpenSim's WrapCylinder, which this bounds).
+const DEFAULT_LENGTH: f64 = 0.3;
 
 /// Body-fixed X-Y-Z angles of a rotation (the inverse of `model::body_fixed_xyz`).
 pub fn xyz_angles(r: &Rotation3<f64>) -> [f64; 3] {
@@ -199,11 +288,85 @@ fn custom_joint(
     let _ = writeln!(o, "      </CustomJoint>");
 }
 
-/// The whole `.osim` text.
+/// The whole `.osim` text with the default options (Scholz paths, Thelen muscles).
 pub fn to_osim(model: &Model) -> Result<String, OsimError> {
+    export(model, &Options::default()).map(|o| o.text)
+}
+
+/// The what the model cannot carry into OpenSim, in words.
+fn warnings(model: &Model, options: &Options) -> Vec<String> {
+    let mut w = Vec::new();
+    for c in &model.constraints {
+        w.push(format!(
+            "constraint '{}': OpenSim has no two-point ellipsoid contact; the coordinates are exported at the solved default pose, and in OpenSim the scapula is not held on the thorax",
+            c.name
+        ));
+    }
+    if !model.protocols.is_empty() {
+        w.push(format!(
+            "{} exercise protocols are not exported (OpenSim has no such element)",
+            model.protocols.len()
+        ));
+    }
+    let thesis: Vec<&str> = model
+        .muscles
+        .iter()
+        .filter(|m| m.curves == crate::format::document::CurveSet::Thesis)
+        .map(|m| m.name.as_str())
+        .collect();
+    if !thesis.is_empty() {
+        w.push(format!(
+            "{} muscles use the 'thesis' curve set; the {} takes OpenSim's default curves instead",
+            thesis.len(),
+            options.muscle.tag()
+        ));
+    }
+    let with = |keep: &dyn Fn(&Obstacle) -> bool| -> Vec<&str> {
+        model
+            .muscles
+            .iter()
+            .filter(|m| m.path.obstacle.as_ref().is_some_and(|(_, o)| keep(o)))
+            .map(|m| m.name.as_str())
+            .collect()
+    };
+    let stubs = with(&|o| matches!(o, Obstacle::Stub { .. }));
+    if !stubs.is_empty() {
+        w.push(format!(
+            "the stubs of {} become a whole cylinder and a sphere at the stub's frame (OpenSim has no capped cylinder); the paths agree where ours stays on the cylinder part or on the cap",
+            stubs.join(", ")
+        ));
+    }
+    match options.wrap {
+        Wrap::Scholz => {
+            let sensed = with(&|o| !matches!(o, Obstacle::Sphere { .. }));
+            if !sensed.is_empty() {
+                w.push(format!(
+                    "the cylinders of {}: a Scholz cable takes no wrap sense; it starts from our path's side at the default pose (its contact hint) and may settle on another geodesic elsewhere",
+                    sensed.join(", ")
+                ));
+            }
+        }
+        Wrap::Classic => {
+            let all = with(&|_| true);
+            if !all.is_empty() {
+                w.push(format!(
+                    "the obstacles of {}: WrapCylinder/WrapSphere approximate the geodesic (WrapCylinder: up to 3.4e-5 m longer than the exact helix), and a quadrant is a side, not a sense: our path's side at the default pose",
+                    all.join(", ")
+                ));
+            }
+        }
+    }
+    w
+}
+
+/// The model as OpenSim 4.6 `.osim` text, with what it could not carry over.
+pub fn export(model: &Model, options: &Options) -> Result<Osim, OsimError> {
     let solver = ConstraintSolver::new(model).map_err(|e| OsimError::DefaultPose(e.to_string()))?;
     let mut frames = Frames::new(model);
     frames.update(model, &solver.default_pose);
+    let warnings = warnings(model, options);
+    // Classic wrap objects live in their body's wrap-object set: collected first.
+    let mut wrap_objects: Vec<String> = vec![String::new(); model.bodies.len()];
     let mut o = String::new();
     let _ = writeln!(o, "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>");
     let _ = writeln!(
@@ -212,10 +375,27 @@ pub fn to_osim(model: &Model) -> Result<String, OsimError> {
         env!("CARGO_PKG_VERSION"),
         esc(&model.name)
     );
+    for w in &warnings {
+        let _ = writeln!(o, "<!-- Not carried over: {} -->", esc_comment(w));
+    }
     let _ = writeln!(o, "<OpenSimDocument Version=\"40600\">");
     let _ = writeln!(o, "  <Model name=\"{}\">", esc(&model.name));
     let _ = writeln!(o, "    <gravity>{}</gravity>", v3(&model.gravity));
-    let _ = writeln!(o, "    <Ground name=\"ground\"/>");
+    let forces = forces(model, options, &frames, &mut wrap_objects);
+    let wrap_set = |objects: &str| {
+        if objects.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "<WrapObjectSet name=\"wrapobjectset\"><objects>\n{objects}      </objects></WrapObjectSet>"
+            )
+        }
+    };
+    let _ = writeln!(
+        o,
+        "    <Ground name=\"ground\">{}</Ground>",
+        wrap_set(&wrap_objects[model.ground])
+    );
     let _ = writeln!(o, "    <BodySet name=\"bodyset\"><objects>");
     for (i, b) in model.bodies.iter().enumerate() {
         if i == model.ground {
@@ -232,14 +412,15 @@ pub fn to_osim(model: &Model) -> Result<String, OsimError> {
         ];
         let _ = writeln!(
             o,
-            "      <Body name=\"{}\"><mass>{}</mass><mass_center>{}</mass_center><inertia>{}</inertia></Body>",
+            "      <Body name=\"{}\"><mass>{}</mass><mass_center>{}</mass_center><inertia>{}</inertia>{}</Body>",
             esc(&b.name),
             format_number(m),
             v3(&c),
             six.iter()
                 .map(|&x| format_number(x))
                 .collect::<Vec<_>>()
-                .join(" ")
+                .join(" "),
+            wrap_set(&wrap_objects[i])
         );
     }
     for j in model.joints.iter().filter(|j| !independent_axes(j)) {
@@ -305,96 +486,9 @@ pub fn to_osim(model: &Model) -> Result<String, OsimError> {
         }
     }
     let _ = writeln!(o, "    </objects></JointSet>");
-    let mut contact = String::new();
+    let (force_set, contact) = forces;
     let _ = writeln!(o, "    <ForceSet name=\"forceset\"><objects>");
-    for (mi, m) in model.muscles.iter().enumerate() {
-        let _ = writeln!(o, "      <Thelen2003Muscle name=\"{}\">", esc(&m.name));
-        let point = |o: &mut String, name: &str, body: usize, location: &Vector3<f64>| {
-            let _ = writeln!(
-                o,
-                "<PathPoint name=\"{name}\"><socket_parent_frame>{}</socket_parent_frame><location>{}</location></PathPoint>",
-                frame_path(model, body),
-                v3(location)
-            );
-        };
-        match &m.path.obstacle {
-            None => {
-                let _ = writeln!(
-                    o,
-                    "        <GeometryPath name=\"path\"><PathPointSet><objects>"
-                );
-                for (k, p) in m.path.points.iter().enumerate() {
-                    o.push_str("          ");
-                    point(
-                        &mut o,
-                        &format!("{}_point{}", m.name, k),
-                        p.body,
-                        &p.location,
-                    );
-                }
-                let _ = writeln!(o, "        </objects></PathPointSet></GeometryPath>");
-            }
-            Some((after, obstacle)) => {
-                let (kind, frame, radius) = match obstacle {
-                    Obstacle::Cylinder(c) => ("ContactCylinder", &c.frame, c.radius),
-                    Obstacle::Sphere { frame, radius } => ("ContactSphere", frame, *radius),
-                    Obstacle::DoubleCylinder { .. } => {
-                        return Err(OsimError::Obstacle {
-                            muscle: m.name.clone(),
-                            obstacle: "double cylinder",
-                        });
-                    }
-                    Obstacle::Stub { .. } => {
-                        return Err(OsimError::Obstacle {
-                            muscle: m.name.clone(),
-                            obstacle: "stub",
-                        });
-                    }
-                };
-                let name = format!("{}_obstacle", m.name);
-                let hint = contact_hint(model, &frames, mi).unwrap_or_else(Vector3::x);
-                let _ = writeln!(
-                    contact,
-                    "      <{kind} name=\"{}\"><socket_frame>{}</socket_frame><location>{}</location><orientation>{}</orientation><radius>{}</radius></{kind}>",
-                    esc(&name),
-                    frame_path(model, frame.body),
-                    v3(&frame.location),
-                    v3(&Vector3::from(xyz_angles(&frame.orientation))),
-                    format_number(radius)
-                );
-                let _ = writeln!(
-                    o,
-                    "        <Scholz2015GeometryPath name=\"path\"><path_elements>"
-                );
-                for (k, p) in m.path.points.iter().enumerate() {
-                    let _ = write!(
-                        o,
-                        "          <Scholz2015GeometryPathPoint name=\"path_point_{k}\">"
-                    );
-                    point(&mut o, "pathpoint", p.body, &p.location);
-                    o.push_str("          </Scholz2015GeometryPathPoint>\n");
-                    if k == *after {
-                        let _ = writeln!(
-                            o,
-                            "          <Scholz2015GeometryPathObstacle name=\"obstacle_0\"><socket_contact_geometry>/contactgeometryset/{}</socket_contact_geometry><contact_hint>{}</contact_hint></Scholz2015GeometryPathObstacle>",
-                            esc(&name),
-                            v3(&hint)
-                        );
-                    }
-                }
-                let _ = writeln!(o, "        </path_elements></Scholz2015GeometryPath>");
-            }
-        }
-        let _ = writeln!(
-            o,
-            "        <max_isometric_force>{}</max_isometric_force><optimal_fiber_length>{}</optimal_fiber_length><tendon_slack_length>{}</tendon_slack_length><pennation_angle_at_optimal>{}</pennation_angle_at_optimal>",
-            format_number(m.max_isometric_force()),
-            format_number(m.optimal_fiber_length.value),
-            format_number(m.tendon_slack_length.value),
-            format_number(m.pennation_angle)
-        );
-        let _ = writeln!(o, "      </Thelen2003Muscle>");
-    }
+    o.push_str(&force_set);
     let _ = writeln!(o, "    </objects></ForceSet>");
     let _ = writeln!(o, "    <MarkerSet name=\"markerset\"><objects>");
     for mk in &model.markers {
@@ -415,32 +509,186 @@ pub fn to_osim(model: &Model) -> Result<String, OsimError> {
     let _ = writeln!(o, "    </objects></ContactGeometrySet>");
     let _ = writeln!(o, "  </Model>");
     let _ = writeln!(o, "</OpenSimDocument>");
-    Ok(o)
+    Ok(Osim { text: o, warnings })
+}
+
+/// The muscles (the force set's contents) and the contact geometry they use; classic wrap
+/// objects go into `wrap_objects` by body.
+fn forces(
+    model: &Model,
+    options: &Options,
+    frames: &Frames,
+    wrap_objects: &mut [String],
+) -> (String, String) {
+    let mut o = String::new();
+    let mut contact = String::new();
+    let tag = options.muscle.tag();
+    for (mi, m) in model.muscles.iter().enumerate() {
+        let _ = writeln!(o, "      <{tag} name=\"{}\">", esc(&m.name));
+        let point = |o: &mut String, name: &str, body: usize, location: &Vector3<f64>| {
+            let _ = writeln!(
+                o,
+                "<PathPoint name=\"{name}\"><socket_parent_frame>{}</socket_parent_frame><location>{}</location></PathPoint>",
+                frame_path(model, body),
+                v3(location)
+            );
+        };
+        let surfaces = m
+            .path
+            .obstacle
+            .as_ref()
+            .map(|(after, ob)| (*after, surfaces(ob)));
+        match (&surfaces, options.wrap) {
+            (Some((after, list)), Wrap::Scholz) => {
+                let _ = writeln!(
+                    o,
+                    "        <Scholz2015GeometryPath name=\"path\"><path_elements>"
+                );
+                for (k, p) in m.path.points.iter().enumerate() {
+                    let _ = write!(
+                        o,
+                        "          <Scholz2015GeometryPathPoint name=\"path_point_{k}\">"
+                    );
+                    point(&mut o, "pathpoint", p.body, &p.location);
+                    o.push_str("          </Scholz2015GeometryPathPoint>\n");
+                    if k != *after {
+                        continue;
+                    }
+                    for (s, surface) in list.iter().enumerate() {
+                        let name = format!("{}_obstacle{}", m.name, s);
+                        let kind = if surface.cylinder.is_some() {
+                            "ContactCylinder"
+                        } else {
+                            "ContactSphere"
+                        };
+                        let _ = writeln!(
+                            contact,
+                            "      <{kind} name=\"{}\"><socket_frame>{}</socket_frame><location>{}</location><orientation>{}</orientation><radius>{}</radius></{kind}>",
+                            esc(&name),
+                            frame_path(model, surface.frame.body),
+                            v3(&surface.frame.location),
+                            v3(&Vector3::from(xyz_angles(&surface.frame.orientation))),
+                            format_number(surface.radius)
+                        );
+                        let hint = surface_hint(model, frames, mi, surface);
+                        let _ = writeln!(
+                            o,
+                            "          <Scholz2015GeometryPathObstacle name=\"obstacle_{s}\"><socket_contact_geometry>/contactgeometryset/{}</socket_contact_geometry><contact_hint>{}</contact_hint></Scholz2015GeometryPathObstacle>",
+                            esc(&name),
+                            v3(&hint)
+                        );
+                    }
+                }
+                let _ = writeln!(o, "        </path_elements></Scholz2015GeometryPath>");
+            }
+            _ => {
+                let _ = writeln!(
+                    o,
+                    "        <GeometryPath name=\"path\"><PathPointSet><objects>"
+                );
+                for (k, p) in m.path.points.iter().enumerate() {
+                    o.push_str("          ");
+                    point(
+                        &mut o,
+                        &format!("{}_point{}", m.name, k),
+                        p.body,
+                        &p.location,
+                    );
+                }
+                let _ = write!(o, "        </objects></PathPointSet>");
+                if let Some((_, list)) = &surfaces {
+                    let _ = write!(o, "<PathWrapSet><objects>");
+                    for (s, surface) in list.iter().enumerate() {
+                        let name = format!("{}_wrap{}", m.name, s);
+                        let translation = v3(&surface.frame.location);
+                        let rotation = v3(&Vector3::from(xyz_angles(&surface.frame.orientation)));
+                        let object = match surface.cylinder {
+                            Some(length) => format!(
+                                "<WrapCylinder name=\"{}\"><xyz_body_rotation>{rotation}</xyz_body_rotation><translation>{translation}</translation><quadrant>{}</quadrant><radius>{}</radius><length>{}</length></WrapCylinder>",
+                                esc(&name),
+                                quadrant(&surface_hint(model, frames, mi, surface)),
+                                format_number(surface.radius),
+                                format_number(length)
+                            ),
+                            None => format!(
+                                "<WrapSphere name=\"{}\"><xyz_body_rotation>{rotation}</xyz_body_rotation><translation>{translation}</translation><quadrant>all</quadrant><radius>{}</radius></WrapSphere>",
+                                esc(&name),
+                                format_number(surface.radius)
+                            ),
+                        };
+                        let _ = writeln!(wrap_objects[surface.frame.body], "        {object}");
+                        let _ = write!(
+                            o,
+                            "<PathWrap name=\"pathwrap{s}\"><wrap_object>{}</wrap_object><method>hybrid</method></PathWrap>",
+                            esc(&name)
+                        );
+                    }
+                    let _ = write!(o, "</objects></PathWrapSet>");
+                }
+                let _ = writeln!(o, "</GeometryPath>");
+            }
+        }
+        let _ = writeln!(
+            o,
+            "        <max_isometric_force>{}</max_isometric_force><optimal_fiber_length>{}</optimal_fiber_length><tendon_slack_length>{}</tendon_slack_length><pennation_angle_at_optimal>{}</pennation_angle_at_optimal>",
+            format_number(m.max_isometric_force()),
+            format_number(m.optimal_fiber_length.value),
+            format_number(m.tendon_slack_length.value),
+            format_number(m.pennation_angle)
+        );
+        let _ = writeln!(o, "      </{tag}>");
+    }
+    (o, contact)
+}
+
+/// Text safe inside an XML comment (no "--").
+fn esc_comment(s: &str) -> String {
+    s.replace("--", "- -")
 }
 
 /// Where on its obstacle a muscle's path touches at `frames` (the middle of its arc), in the
 /// obstacle frame; out of contact, the surface point nearest the straight line. `None` for a
 /// muscle without a single cylinder or sphere.
 pub fn contact_hint(model: &Model, frames: &Frames, muscle: usize) -> Option<Vector3<f64>> {
-    let (frame, radius, cylinder) = match &model.muscles[muscle].path.obstacle {
-        Some((_, Obstacle::Cylinder(c))) => (&c.frame, c.radius, true),
-        Some((_, Obstacle::Sphere { frame, radius })) => (frame, *radius, false),
-        _ => return None,
-    };
+    match &model.muscles[muscle].path.obstacle {
+        Some((_, o @ (Obstacle::Cylinder(_) | Obstacle::Sphere { .. }))) => {
+            Some(surface_hint(model, frames, muscle, &surfaces(o)[0]))
+        }
+        _ => None,
+    }
+}
+
+/// Per surface of the muscle's obstacle (in the order the export writes them), where its path
+/// touches it at `frames` (see [`surface_hint`]); empty without an obstacle.
+pub fn contact_hints(model: &Model, frames: &Frames, muscle: usize) -> Vec<Vector3<f64>> {
+    match &model.muscles[muscle].path.obstacle {
+        Some((_, o)) => surfaces(o)
+            .iter()
+            .map(|s| surface_hint(model, frames, muscle, s))
+            .collect(),
+        None => Vec::new(),
+    }
+}
+
+/// Where the muscle's path touches `surface` at `frames` (the middle of its points on it), in the
+/// surface's frame; out of contact, the surface point nearest the straight line between the
+/// path's ends.
+fn surface_hint(model: &Model, frames: &Frames, muscle: usize, surface: &Surface) -> Vector3<f64> {
     let paths = crate::path::MusclePaths::new(model);
-    let o = Placement::new(frames, frame);
+    let o = Placement::new(frames, surface.frame);
     let local: Vec<Vector3<f64>> = paths
         .points(model, frames, muscle)
         .iter()
         .map(|p| o.to_local(p))
         .collect();
+    let cylinder = surface.cylinder.is_some();
     let distance = |p: &Vector3<f64>| if cylinder { p.xy().norm() } else { p.norm() };
     let on_surface: Vec<&Vector3<f64>> = local
         .iter()
-        .filter(|p| (distance(p) - radius).abs() < 1e-9)
+        .filter(|p| (distance(p) - surface.radius).abs() < 1e-9)
         .collect();
     if let Some(mid) = on_surface.get(on_surface.len() / 2) {
-        return Some(**mid);
+        return **mid;
     }
     let (a, b) = (local[0], local[local.len() - 1]);
     let d = b - a;
@@ -449,7 +697,19 @@ pub fn contact_hint(model: &Model, frames: &Frames, muscle: usize) -> Option<Vec
     if cylinder {
         near.z = 0.0;
     }
-    Some(radius * near.try_normalize(0.0).unwrap_or_else(Vector3::x))
+    surface.radius * near.try_normalize(0.0).unwrap_or_else(Vector3::x)
+}
+
+/// OpenSim's quadrant for a cylinder wrapped on the side of `hint` (obstacle frame): the axis
+/// of the frame's x–y plane the hint lies furthest along.
+fn quadrant(hint: &Vector3<f64>) -> &'static str {
+    if hint.x.abs() >= hint.y.abs() {
+        if hint.x >= 0.0 { "+x" } else { "-x" }
+    } else if hint.y >= 0.0 {
+        "+y"
+    } else {
+        "-y"
+    }
 }
 
 #[cfg(test)]

@@ -9,8 +9,9 @@ POSES.csv: a header of coordinate names, one row per pose (rad). Coordinates are
 computeMomentArm for every coordinate (OpenSim's sign, r = -dL/dq) are printed as
   pose,muscle,length,status,ma_<coordinate>...,fd_<coordinate>...
 where fd_ is -dL/dq by central differences (h = 1e-6) in OpenSim itself.
-HINTS.csv (pose,muscle,x,y,z) sets a Scholz2015 path's contact hint (obstacle frame) before each
-pose, so that OpenSim looks for the cable on the same side as the path it is compared with.
+HINTS.csv (pose,muscle,x,y,z[,obstacle]) sets a Scholz2015 path obstacle's contact hint (obstacle
+frame; obstacle index 0 when not given) before each pose, so that OpenSim looks for the cable on
+the same side as the path it is compared with.
 OpenSim prints its log on stdout, so the CSV goes to the original stdout after fd 1 is moved to
 stderr. A pose whose path cannot be computed gives a row of `nan` with `error` in `status`.
 """
@@ -77,7 +78,8 @@ def main():
     if len(sys.argv) > 3:
         with open(sys.argv[3], newline="") as f:
             for r in list(csv.reader(f))[1:]:
-                hints.setdefault(int(r[0]), []).append((r[1], float(r[2]), float(r[3]), float(r[4])))
+                obstacle = int(r[5]) if len(r) > 5 else 0
+                hints.setdefault(int(r[0]), []).append((r[1], float(r[2]), float(r[3]), float(r[4]), obstacle))
     sys.stdout.flush()
     out_fd = os.dup(1)
     os.dup2(2, 1)
@@ -98,8 +100,8 @@ def main():
     for k, row in enumerate(rows):
         # A fresh state per pose: Scholz2015 paths warm-start from the previous solution, so
         # each pose starts from the contact hint and the result depends on the pose only.
-        for muscle, x, y, z in hints.get(k, []):
-            c = model.updComponent("/forceset/%s/path/obstacle_0" % muscle)
+        for muscle, x, y, z, obstacle in hints.get(k, []):
+            c = model.updComponent("/forceset/%s/path/obstacle_%d" % (muscle, obstacle))
             osim.Scholz2015GeometryPathObstacle.safeDownCast(c).set_contact_hint(osim.Vec3(x, y, z))
         try:
             state = model.initSystem()

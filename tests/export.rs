@@ -1,0 +1,343 @@
+//! `model-tool export`: the CSV of the default model (snapshot), the JSON (validates against the
+//! model schema and reads back to the same document), and the `.osim` exports of the default
+//! and example models loaded in OpenSim 4.6, whose muscle lengths and moment arms at the
+//! default pose and the 12 exercise postures are compared with ours.
+//!
+//! The OpenSim part needs Python with `opensim==4.6` (`scripts/test.sh` installs it; see
+//! tests/opensim_peer.rs); MODEL_TOOL_NO_OPENSIM=1 skips it on purpose.
+
+mod common;
+
+use model_tool::export::osim::{MuscleClass, Options, Wrap, contact_hints, export};
+use model_tool::kinematics::Frames;
+use model_tool::model::Model;
+use model_tool::report::simulation::Simulation;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+fn tool(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_model-tool"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("model-tool-export-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn the_csv_export_of_the_default_model() {
+    let dir = scratch("csv");
+    let out = dir.join("muscles.csv");
+    let r = tool(&[
+        "export",
+        "models/shoulder_girdle.xml",
+        "--to",
+        "csv",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    // One row per muscle; Fom is the volume's: 330 kPa · V / Lom.
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), m.muscles.len());
+    for row in &rows {
+        let f: Vec<&str> = row.split(',').collect();
+        let (lom, fom, volume): (f64, f64, f64) = (
+            f[1].parse().unwrap(),
+            f[7].parse().unwrap(),
+            f[8].parse().unwrap(),
+        );
+        assert!((fom - 330e3 * volume / lom).abs() <= 1e-9 * fom, "{row}");
+    }
+    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+        insta::assert_snapshot!("export_default_csv", text);
+    });
+}
+
+#[test]
+fn the_json_export_validates_against_the_schema_and_reads_back() {
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root("schemas/model.schema.json")).unwrap())
+            .unwrap();
+    let validator = jsonschema::validator_for(&schema).unwrap();
+    for model in [
+        "models/shoulder_girdle.xml",
+        "models/examples/arm_cylinder.xml",
+    ] {
+        let dir = scratch("json");
+        let out = dir.join("model.json");
+        let r = tool(&["export", model, "--to", "json", "-o", out.to_str().unwrap()]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let errors: Vec<String> = validator
+            .iter_errors(&json)
+            .map(|e| e.to_string())
+            .collect();
+        assert!(errors.is_empty(), "{model}: {errors:?}");
+        // It reads back into the format's types and writes the same JSON again (the types
+        // carry source positions, which JSON has none of, so the documents are compared as
+        // JSON).
+        let back: model_tool::format::Document = serde_json::from_value(json).unwrap();
+        assert!(
+            model_tool::export::json::to_json(&back).unwrap()
+                == std::fs::read_to_string(&out).unwrap(),
+            "{model}: the JSON reads back differently"
+        );
+    }
+}
+
+fn python() -> Option<PathBuf> {
+    let candidate = std::env::var_os("MODEL_TOOL_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root(".venv/bin/python"));
+    let ok = Command::new(&candidate)
+        .args(["-c", "import opensim"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if ok {
+        return Some(candidate);
+    }
+    if std::env::var("MODEL_TOOL_NO_OPENSIM").as_deref() == Ok("1") {
+        eprintln!("OpenSim comparison skipped (MODEL_TOOL_NO_OPENSIM=1)");
+        return None;
+    }
+    panic!(
+        "OpenSim 4.6 is needed for this test: run `bash scripts/test.sh`, or set MODEL_TOOL_NO_OPENSIM=1 to skip"
+    );
+}
+
+/// One muscle at one pose in OpenSim: length, computeMomentArm per coordinate; None where
+/// OpenSim could not compute the path.
+type Peer = Option<(f64, Vec<f64>)>;
+
+fn opensim(
+    python: &Path,
+    osim: &str,
+    model: &Model,
+    poses: &[Vec<f64>],
+    scholz: bool,
+    tag: &str,
+) -> Vec<Vec<Peer>> {
+    let dir = scratch(tag);
+    let file = dir.join("model.osim");
+    std::fs::write(&file, osim).unwrap();
+    let mut csv = model
+        .coordinates
+        .iter()
+        .map(|c| c.name.clone())
+        .collect::<Vec<_>>()
+        .join(",");
+    csv.push('\n');
+    for q in poses {
+        csv.push_str(
+            &q.iter()
+                .map(|v| format!("{v:?}"))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        csv.push('\n');
+    }
+    std::fs::write(dir.join("poses.csv"), csv).unwrap();
+    let mut hints = String::from("pose,muscle,x,y,z,obstacle\n");
+    if scholz {
+        let mut frames = Frames::new(model);
+        for (k, q) in poses.iter().enumerate() {
+            frames.update(model, q);
+            for (i, m) in model.muscles.iter().enumerate() {
+                for (s, h) in contact_hints(model, &frames, i).iter().enumerate() {
+                    hints.push_str(&format!(
+                        "{k},{},{:?},{:?},{:?},{s}\n",
+                        m.name, h.x, h.y, h.z
+                    ));
+                }
+            }
+        }
+    }
+    std::fs::write(dir.join("hints.csv"), hints).unwrap();
+    let out = Command::new(python)
+        .arg(root("tests/opensim/measure.py"))
+        .arg(&file)
+        .arg(dir.join("poses.csv"))
+        .arg(dir.join("hints.csv"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "OpenSim failed on {tag}:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let n = model.coordinates.len();
+    let mut result = vec![vec![None; model.muscles.len()]; poses.len()];
+    for line in String::from_utf8(out.stdout).unwrap().lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[3] != "ok" {
+            continue;
+        }
+        let pose: usize = f[0].parse().unwrap();
+        let muscle = model.muscle_index(f[1]).unwrap();
+        let numbers: Vec<f64> = f[4..4 + n].iter().map(|x| x.parse().unwrap()).collect();
+        result[pose][muscle] = Some((f[2].parse().unwrap(), numbers));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    result
+}
+
+/// The default pose and, for the default model, the 12 exercise postures.
+fn poses(model: &Model, exercises: bool) -> Vec<Vec<f64>> {
+    let solver = model_tool::kinematics::ConstraintSolver::new(model).unwrap();
+    let mut poses = vec![solver.default_pose.clone()];
+    if exercises {
+        let s = Simulation::run(model, &common::garner_shim_targets(model), false).unwrap();
+        poses.extend(s.exercises.iter().map(|e| e.coordinates.clone()));
+    }
+    poses
+}
+
+#[derive(Default, Debug)]
+struct Worst {
+    /// Worst length and moment-arm differences, m, over the paths without obstacles.
+    straight: (f64, f64),
+    /// The same over the paths in contact with their obstacle (ours).
+    wrapped: (f64, f64),
+    wrapped_compared: usize,
+    /// Wrapped paths whose lengths agree to 1e-8 m and to 3.4e-5 m.
+    wrapped_within: (usize, usize),
+    /// Paths OpenSim could not compute.
+    not_computed: usize,
+}
+
+fn compare(model: &Model, options: Options, poses: &[Vec<f64>], tag: &str) -> Option<Worst> {
+    let py = python()?;
+    let osim = export(model, &options).unwrap();
+    let theirs = opensim(
+        &py,
+        &osim.text,
+        model,
+        poses,
+        options.wrap == Wrap::Scholz,
+        tag,
+    );
+    let mut w = Worst::default();
+    for (k, q) in poses.iter().enumerate() {
+        let (lengths, ma, paths) = common::evaluate(model, q);
+        for (i, m) in model.muscles.iter().enumerate() {
+            let Some((length, arms)) = &theirs[k][i] else {
+                w.not_computed += 1;
+                continue;
+            };
+            let dl = (lengths[i] - length).abs();
+            let dma = ma[i]
+                .iter()
+                .zip(arms)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            match &m.path.obstacle {
+                None => {
+                    w.straight.0 = w.straight.0.max(dl);
+                    w.straight.1 = w.straight.1.max(dma);
+                }
+                Some(_) if paths.flags[i].in_contact => {
+                    w.wrapped.0 = w.wrapped.0.max(dl);
+                    w.wrapped_within.0 += usize::from(dl <= 1e-8);
+                    w.wrapped_within.1 += usize::from(dl <= 3.4e-5);
+                    w.wrapped.1 = w.wrapped.1.max(dma);
+                    w.wrapped_compared += 1;
+                }
+                Some(_) => {}
+            }
+        }
+    }
+    eprintln!("{tag}: {w:?}");
+    Some(w)
+}
+
+/// Every export loads and initialises in OpenSim 4.6 and computes every path without an
+/// obstacle; those match ours to 1e-9 m (lengths and moment arms), and the example model's
+/// cylinder path matches to 1e-8 m with Scholz paths and within 3.4e-5 m (the largest
+/// WrapCylinder error against the exact helix measured, reference/opensim/NOTES.md §1) with
+/// classic wrap objects. The default model's wrapped paths are compared and reported (the
+/// counts are in docs/export.md): OpenSim's Scholz cables find other local geodesics or fail at
+/// some of them, and classic wrap objects wrap some the other way.
+#[test]
+fn osim_exports_load_in_opensim_and_match_our_paths() {
+    let girdle = common::model_file("models/shoulder_girdle.xml");
+    let arm = common::model_file("models/examples/arm_cylinder.xml");
+    let girdle_poses = poses(&girdle, true);
+    let arm_poses = poses(&arm, false);
+    for wrap in [Wrap::Scholz, Wrap::Classic] {
+        for muscle in [MuscleClass::Thelen2003, MuscleClass::Millard2012] {
+            let options = Options { wrap, muscle };
+            let tag = format!("{wrap:?}-{muscle:?}");
+            let Some(g) = compare(&girdle, options, &girdle_poses, &format!("girdle-{tag}")) else {
+                return;
+            };
+            let a = compare(&arm, options, &arm_poses, &format!("arm-{tag}")).unwrap();
+            for w in [&g, &a] {
+                assert!(w.straight.0 <= 1e-9 && w.straight.1 <= 1e-9, "{tag}: {w:?}");
+            }
+            assert_eq!(a.not_computed, 0, "{tag}");
+            assert_eq!(
+                a.wrapped_compared, 1,
+                "{tag}: the example's path wraps at its default pose"
+            );
+            let limit = if wrap == Wrap::Scholz { 1e-8 } else { 3.4e-5 };
+            assert!(a.wrapped.0 <= limit, "{tag}: {a:?}");
+        }
+    }
+}
+
+#[test]
+fn an_osim_export_names_what_it_cannot_carry_on_stderr_and_in_the_file() {
+    let dir = scratch("warnings");
+    let out = dir.join("girdle.osim");
+    let r = tool(&[
+        "export",
+        "models/shoulder_girdle.xml",
+        "--to",
+        "osim",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(r.status.success());
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    let text = std::fs::read_to_string(&out).unwrap();
+    let warnings: Vec<&str> = stderr
+        .lines()
+        .filter_map(|l| l.strip_prefix("models/shoulder_girdle.xml: warning: "))
+        .collect();
+    assert!(
+        warnings.iter().any(|w| w.contains("ellipsoid contact")),
+        "{stderr}"
+    );
+    for w in &warnings {
+        assert!(
+            text.contains(&format!("<!-- Not carried over: {w} -->")),
+            "{w}"
+        );
+    }
+    // A directory that does not exist: a usage/I-O error, and nothing written.
+    let missing = dir.join("missing/out.osim");
+    let r = tool(&[
+        "export",
+        "models/shoulder_girdle.xml",
+        "--to",
+        "csv",
+        "-o",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(!missing.exists());
+}
