@@ -341,3 +341,107 @@ fn an_osim_export_names_what_it_cannot_carry_on_stderr_and_in_the_file() {
     assert_eq!(r.status.code(), Some(2));
     assert!(!missing.exists());
 }
+
+/// `export-params` into DAS3's own model (models/sources/das4_v4.osim, MIT): with a names map,
+/// exactly the three numbers of each mapped muscle change, the unmatched muscles are listed,
+/// and OpenSim reads our values back from the result.
+#[test]
+fn export_params_changes_only_the_mapped_muscles_numbers_and_opensim_reads_them() {
+    let dir = scratch("params");
+    let map = dir.join("map.csv");
+    std::fs::write(
+        &map,
+        "muscle,osim_muscle\ntrapt1,trap_scap_3\nlvs,lev_scap_1\nrmn,rhomboid_1\npmn,pect_min_1\nltdt,lat_dorsi_1\n",
+    )
+    .unwrap();
+    let out = dir.join("das.osim");
+    let r = tool(&[
+        "export-params",
+        "models/shoulder_girdle.xml",
+        "--into",
+        "models/sources/das4_v4.osim",
+        "-o",
+        out.to_str().unwrap(),
+        "--map",
+        map.to_str().unwrap(),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        stderr.contains("14 of the model's muscles are not in"),
+        "{stderr}"
+    );
+    let input = std::fs::read_to_string(root("models/sources/das4_v4.osim")).unwrap();
+    let text = std::fs::read_to_string(&out).unwrap();
+    let (a, b): (Vec<&str>, Vec<&str>) = (input.lines().collect(), text.lines().collect());
+    assert_eq!(a.len(), b.len());
+    let changed: Vec<(&str, &str)> = a
+        .iter()
+        .zip(&b)
+        .filter(|(x, y)| x != y)
+        .map(|(x, y)| (*x, *y))
+        .collect();
+    assert_eq!(changed.len(), 15, "three numbers for each of five muscles");
+    for (x, y) in &changed {
+        let tag = |l: &str| l.trim().split('>').next().unwrap().to_string();
+        assert_eq!(tag(x), tag(y));
+        assert!(
+            [
+                "<max_isometric_force",
+                "<optimal_fiber_length",
+                "<tendon_slack_length"
+            ]
+            .iter()
+            .any(|t| x.contains(t)),
+            "{x}"
+        );
+    }
+    // A map naming a muscle we do not have: an error at its line and column, nothing written.
+    std::fs::write(&map, "muscle,osim_muscle\ntrapt9,trap_scap_3\n").unwrap();
+    let bad = dir.join("bad.osim");
+    let r = tool(&[
+        "export-params",
+        "models/shoulder_girdle.xml",
+        "--into",
+        "models/sources/das4_v4.osim",
+        "-o",
+        bad.to_str().unwrap(),
+        "--map",
+        map.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        err.contains("map.csv:2:1: error:") && err.contains("did you mean 'trapt'"),
+        "{err}"
+    );
+    assert!(!bad.exists());
+    // OpenSim loads the result and has our numbers.
+    let Some(py) = python() else { return };
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let script = format!(
+        "import opensim as o\no.Logger.setLevelString('error')\nm = o.Model(r'{}')\nm.initSystem()\nfor n in ['trap_scap_3', 'lat_dorsi_1']:\n    x = m.getMuscles().get(n)\n    print(n, repr(x.getMaxIsometricForce()), repr(x.getOptimalFiberLength()), repr(x.getTendonSlackLength()))\n",
+        out.display()
+    );
+    let r = Command::new(py).args(["-c", &script]).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let printed = String::from_utf8_lossy(&r.stdout);
+    for (ours, theirs) in [("trapt1", "trap_scap_3"), ("ltdt", "lat_dorsi_1")] {
+        let mu = &m.muscles[m.muscle_index(ours).unwrap()];
+        let line = printed.lines().find(|l| l.starts_with(theirs)).unwrap();
+        let v: Vec<f64> = line
+            .split(' ')
+            .skip(1)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert_eq!(
+            v,
+            vec![
+                mu.max_isometric_force(),
+                mu.optimal_fiber_length.value,
+                mu.tendon_slack_length.value
+            ],
+            "{theirs}"
+        );
+    }
+}

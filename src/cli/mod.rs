@@ -1,6 +1,7 @@
 //! Subcommands. Exit codes: 0 success, 1 the input is invalid or the job failed, 2 usage or I/O.
 
 mod export;
+mod export_params;
 mod fit;
 mod import;
 mod inspect;
@@ -37,6 +38,9 @@ enum Command {
     /// Write the model for other tools: OpenSim 4.6 .osim, JSON, or a CSV of the muscle
     /// parameters.
     Export(export::Args),
+    /// Write the model's Lom, Lst and Fom into the same-named muscles of an existing OpenSim
+    /// model, changing nothing else in that file.
+    ExportParams(export_params::Args),
 }
 
 /// Output format of commands that print results.
@@ -55,6 +59,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Simulate(a) => simulate::run(a),
         Command::Fit(a) => fit::run(a),
         Command::Export(a) => export::run(a),
+        Command::ExportParams(a) => export_params::run(a),
     }
 }
 
