@@ -8,30 +8,16 @@
 
 mod common;
 
+use common::{python, root, tool};
 use model_tool::export::osim::{MuscleClass, Options, Wrap, contact_hints, export};
 use model_tool::kinematics::Frames;
 use model_tool::model::Model;
 use model_tool::report::simulation::Simulation;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-fn root(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
-
-fn tool(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_model-tool"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("model-tool-export-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn scratch(name: &str) -> std::path::PathBuf {
+    common::scratch_dir(&format!("export-{name}"))
 }
 
 #[test]
@@ -99,26 +85,6 @@ fn the_json_export_validates_against_the_schema_and_reads_back() {
     }
 }
 
-fn python() -> Option<PathBuf> {
-    let candidate = std::env::var_os("MODEL_TOOL_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root(".venv/bin/python"));
-    let ok = Command::new(&candidate)
-        .args(["-c", "import opensim"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if ok {
-        return Some(candidate);
-    }
-    if std::env::var("MODEL_TOOL_NO_OPENSIM").as_deref() == Ok("1") {
-        eprintln!("OpenSim comparison skipped (MODEL_TOOL_NO_OPENSIM=1)");
-        return None;
-    }
-    panic!(
-        "OpenSim 4.6 is needed for this test: run `bash scripts/test.sh`, or set MODEL_TOOL_NO_OPENSIM=1 to skip"
-    );
-}
-
 /// One muscle at one pose in OpenSim: length, computeMomentArm per coordinate; None where
 /// OpenSim could not compute the path.
 type Peer = Option<(f64, Vec<f64>)>;
@@ -134,22 +100,7 @@ fn opensim(
     let dir = scratch(tag);
     let file = dir.join("model.osim");
     std::fs::write(&file, osim).unwrap();
-    let mut csv = model
-        .coordinates
-        .iter()
-        .map(|c| c.name.clone())
-        .collect::<Vec<_>>()
-        .join(",");
-    csv.push('\n');
-    for q in poses {
-        csv.push_str(
-            &q.iter()
-                .map(|v| format!("{v:?}"))
-                .collect::<Vec<_>>()
-                .join(","),
-        );
-        csv.push('\n');
-    }
+    let csv = common::poses_csv(model, poses);
     std::fs::write(dir.join("poses.csv"), csv).unwrap();
     let mut hints = String::from("pose,muscle,x,y,z,obstacle\n");
     if scholz {
@@ -373,18 +324,9 @@ fn export_params_changes_only_the_mapped_muscles_numbers_and_opensim_reads_them(
     );
     let input = std::fs::read_to_string(root("models/sources/das4_v4.osim")).unwrap();
     let text = std::fs::read_to_string(&out).unwrap();
-    let (a, b): (Vec<&str>, Vec<&str>) = (input.lines().collect(), text.lines().collect());
-    assert_eq!(a.len(), b.len());
-    let changed: Vec<(&str, &str)> = a
-        .iter()
-        .zip(&b)
-        .filter(|(x, y)| x != y)
-        .map(|(x, y)| (*x, *y))
-        .collect();
+    let changed = common::changed_elements(&input, &text);
     assert_eq!(changed.len(), 15, "three numbers for each of five muscles");
-    for (x, y) in &changed {
-        let tag = |l: &str| l.trim().split('>').next().unwrap().to_string();
-        assert_eq!(tag(x), tag(y));
+    for (x, _) in &changed {
         assert!(
             [
                 "<max_isometric_force",

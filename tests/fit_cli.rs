@@ -2,27 +2,15 @@
 //! written model validates and reproduces the reported forces, the same command gives the same
 //! bytes, and bad requests write nothing.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use common::{root, tool};
+use std::path::PathBuf;
 use std::sync::OnceLock;
-
-fn tool(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_model-tool"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
-}
-
-fn root(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
 
 /// A scratch directory holding a copy of the default model.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("model-tool-fit-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch_dir(&format!("fit-{name}"));
     std::fs::copy(root("models/shoulder_girdle.xml"), dir.join("girdle.xml")).unwrap();
     dir
 }
@@ -64,18 +52,9 @@ fn the_written_model_differs_only_in_the_fitted_numbers_and_validates() {
         "the fit moved only {moved} of the 38 parameters"
     );
     let input = std::fs::read_to_string(root("models/shoulder_girdle.xml")).unwrap();
-    let (a, b): (Vec<&str>, Vec<&str>) = (input.lines().collect(), text.lines().collect());
-    assert_eq!(a.len(), b.len());
-    let changed: Vec<(&str, &str)> = a
-        .iter()
-        .zip(&b)
-        .filter(|(x, y)| x != y)
-        .map(|(x, y)| (*x, *y))
-        .collect();
+    let changed = common::changed_elements(&input, text);
     assert_eq!(changed.len(), moved, "one line per Lom and Lst that moved");
-    for (x, y) in &changed {
-        let tag = |l: &str| l.trim().split('>').next().unwrap().to_string();
-        assert_eq!(tag(x), tag(y), "only the element text changes");
+    for (x, _) in &changed {
         assert!(
             x.contains("<optimal_fiber_length") || x.contains("<tendon_slack_length"),
             "{x}"

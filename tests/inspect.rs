@@ -2,15 +2,7 @@
 
 mod common;
 
-use std::process::Command;
-
-fn tool(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_model-tool"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
-}
+use common::tool;
 
 #[test]
 fn the_example_model_at_a_few_poses() {

@@ -9,32 +9,12 @@
 
 mod common;
 
-use common::{Rng, evaluate, model};
+use common::{Rng, evaluate, model, python};
 use model_tool::export::osim::{contact_hint, to_osim};
 use model_tool::kinematics::Frames;
 use model_tool::model::Model;
 use std::path::PathBuf;
 use std::process::Command;
-
-fn python() -> Option<PathBuf> {
-    let candidate = std::env::var_os("MODEL_TOOL_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.venv/bin/python")));
-    let ok = Command::new(&candidate)
-        .args(["-c", "import opensim"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if ok {
-        return Some(candidate);
-    }
-    if std::env::var("MODEL_TOOL_NO_OPENSIM").as_deref() == Ok("1") {
-        eprintln!("OpenSim comparison skipped (MODEL_TOOL_NO_OPENSIM=1)");
-        return None;
-    }
-    panic!(
-        "OpenSim 4.6 is needed for this test: run `bash scripts/test.sh` (it installs it into .venv), or set MODEL_TOOL_NO_OPENSIM=1 to skip"
-    );
-}
 
 /// What OpenSim gives for one muscle at one pose.
 #[derive(Clone, Debug)]
@@ -57,22 +37,7 @@ fn opensim(
     std::fs::create_dir_all(&dir).unwrap();
     let osim = dir.join("model.osim");
     std::fs::write(&osim, to_osim(model).unwrap()).unwrap();
-    let mut csv = model
-        .coordinates
-        .iter()
-        .map(|c| c.name.clone())
-        .collect::<Vec<_>>()
-        .join(",");
-    csv.push('\n');
-    for q in poses {
-        csv.push_str(
-            &q.iter()
-                .map(|v| format!("{v:?}"))
-                .collect::<Vec<_>>()
-                .join(","),
-        );
-        csv.push('\n');
-    }
+    let csv = common::poses_csv(model, poses);
     let poses_file = dir.join("poses.csv");
     std::fs::write(&poses_file, csv).unwrap();
     // Per pose, start OpenSim's cable where ours touches (or, out of contact, nearest the line).

@@ -105,17 +105,8 @@ pub fn write_params(
         .filter(|m| !matched.iter().any(|(o, _)| o == &m.name))
         .map(|m| m.name.clone())
         .collect();
-    edits.sort_by_key(|(s, _)| s.start);
-    let mut text = String::with_capacity(osim.len() + 16 * edits.len());
-    let mut at = 0;
-    for (span, new) in edits {
-        text.push_str(&osim[at..span.start]);
-        text.push_str(&new);
-        at = span.end;
-    }
-    text.push_str(&osim[at..]);
     Ok(Written {
-        text,
+        text: crate::format::patch::splice(osim, edits),
         matched,
         ours_unmatched,
         theirs_unmatched,

@@ -138,6 +138,11 @@ pub fn patch_muscle_parameters(
             edits.push((span, format_number(change.value)));
         }
     }
+    Ok(splice(text, edits))
+}
+
+/// `text` with each span replaced by its new text (spans must not overlap).
+pub fn splice(text: &str, mut edits: Vec<(Span, String)>) -> String {
     edits.sort_by_key(|(s, _)| s.start);
     let mut out = String::with_capacity(text.len() + 16 * edits.len());
     let mut at = 0;
@@ -147,5 +152,5 @@ pub fn patch_muscle_parameters(
         at = span.end;
     }
     out.push_str(&text[at..]);
-    Ok(out)
+    out
 }

@@ -22,16 +22,7 @@ impl Simulation {
         targets: &[Target],
         gravity: bool,
     ) -> Result<Simulation, SimulationError> {
-        let sim = Simulator::new(model, gravity)
-            .map_err(|e| SimulationError::DefaultPose(e.to_string()))?;
-        let exercises = targets
-            .iter()
-            .map(|t| sim.simulate(t))
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(Simulation {
-            model: model.name.clone(),
-            exercises,
-        })
+        Self::run_on(model, &Self::families(model, targets, gravity)?, gravity)
     }
 
     /// The traced posture families of `targets` (geometry only: they hold for any muscle

@@ -98,3 +98,87 @@ pub fn garner_shim_targets(m: &Model) -> Vec<model_tool::format::targets::Target
     )
     .unwrap()
 }
+
+/// A path inside the project.
+pub fn root(rel: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// Runs `model-tool` with `args` from the project root.
+pub fn tool(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_model-tool"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+/// A fresh, empty scratch directory for one test.
+pub fn scratch_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("model-tool-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The Python with `opensim==4.6` the OpenSim comparisons run (MODEL_TOOL_PYTHON, else the
+/// project's `.venv`); `None` when MODEL_TOOL_NO_OPENSIM=1 says to skip them on purpose, and a
+/// failure otherwise, so a missing OpenSim never passes silently.
+pub fn python() -> Option<std::path::PathBuf> {
+    let candidate = std::env::var_os("MODEL_TOOL_PYTHON")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| root(".venv/bin/python"));
+    let ok = std::process::Command::new(&candidate)
+        .args(["-c", "import opensim"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if ok {
+        return Some(candidate);
+    }
+    if std::env::var("MODEL_TOOL_NO_OPENSIM").as_deref() == Ok("1") {
+        eprintln!("OpenSim comparison skipped (MODEL_TOOL_NO_OPENSIM=1)");
+        return None;
+    }
+    panic!(
+        "OpenSim 4.6 is needed for this test: run `bash scripts/test.sh` (it installs it into .venv), or set MODEL_TOOL_NO_OPENSIM=1 to skip"
+    );
+}
+
+/// Poses as measure.py reads them: a header of coordinate names, one row per pose.
+pub fn poses_csv(model: &Model, poses: &[Vec<f64>]) -> String {
+    let mut csv = model
+        .coordinates
+        .iter()
+        .map(|c| c.name.clone())
+        .collect::<Vec<_>>()
+        .join(",");
+    csv.push('\n');
+    for q in poses {
+        csv.push_str(
+            &q.iter()
+                .map(|v| format!("{v:?}"))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        csv.push('\n');
+    }
+    csv
+}
+
+/// The lines that differ between two texts of the same number of lines, as (before, after);
+/// each line must keep its element name, only the text inside changing.
+pub fn changed_elements<'a>(before: &'a str, after: &'a str) -> Vec<(&'a str, &'a str)> {
+    let (a, b): (Vec<&str>, Vec<&str>) = (before.lines().collect(), after.lines().collect());
+    assert_eq!(a.len(), b.len(), "the line count changed");
+    let changed: Vec<(&str, &str)> = a
+        .iter()
+        .zip(&b)
+        .filter(|(x, y)| x != y)
+        .map(|(x, y)| (*x, *y))
+        .collect();
+    for (x, y) in &changed {
+        let tag = |l: &str| l.trim().split('>').next().unwrap().to_string();
+        assert_eq!(tag(x), tag(y), "only the element text changes");
+    }
+    changed
+}
