@@ -10,7 +10,7 @@
 //! `ContactCylinder`s / `ContactSphere`s (exact geodesics in OpenSim), each contact hint taken
 //! from our own path at the default pose; `Wrap::Classic`: a `GeometryPath` with `PathWrap`s
 //! over `WrapCylinder`s / `WrapSphere`s in the bodies' wrap-object sets, a cylinder's quadrant
-//! the side our path wraps at the default pose. A double cylinder is its two cylinders in order;
+//! `all` where our path wraps the shorter way at the default pose, else the side it wraps on. A double cylinder is its two cylinders in order;
 //! a stub, a cylinder and a sphere at its frame.
 //!
 //! What OpenSim cannot hold is a warning (returned, for stderr) and the same text as a comment
@@ -350,7 +350,7 @@ fn warnings(model: &Model, options: &Options) -> Vec<String> {
             let all = with(&|_| true);
             if !all.is_empty() {
                 w.push(format!(
-                    "the obstacles of {}: WrapCylinder/WrapSphere approximate the geodesic (WrapCylinder: up to 3.4e-5 m longer than the exact helix), and a quadrant is a side, not a sense: our path's side at the default pose",
+                    "the obstacles of {}: WrapCylinder/WrapSphere approximate the geodesic (WrapCylinder: up to 3.4e-5 m longer than the exact helix), and a quadrant is a side, not a sense: 'all' (the shorter way) where our path wraps the shorter way at the default pose, else its side there",
                     all.join(", ")
                 ));
             }
@@ -606,7 +606,7 @@ fn forces(
                             Some(length) => format!(
                                 "<WrapCylinder name=\"{}\"><xyz_body_rotation>{rotation}</xyz_body_rotation><translation>{translation}</translation><quadrant>{}</quadrant><radius>{}</radius><length>{}</length></WrapCylinder>",
                                 esc(&name),
-                                quadrant(&surface_hint(model, frames, mi, surface)),
+                                classic_quadrant(model, frames, mi, s, surface),
                                 format_number(surface.radius),
                                 format_number(length)
                             ),
@@ -712,6 +712,40 @@ fn quadrant(hint: &Vector3<f64>) -> &'static str {
     }
 }
 
+/// The WrapCylinder quadrant for surface `index` of muscle `muscle`'s obstacle: `all` (OpenSim
+/// wraps the shorter way) where our path at the default pose wraps the shorter way round that
+/// cylinder, else the side it wraps on there. Measured on the default model (docs/export.md):
+/// always the sided quadrant made OpenSim wrap four paths the other way round at the exercise
+/// postures (up to 1.05 m too long); always `all` broke the example model, whose path wraps the
+/// longer way by its sense (4.9 mm).
+fn classic_quadrant(
+    model: &Model,
+    frames: &Frames,
+    muscle: usize,
+    index: usize,
+    surface: &Surface,
+) -> &'static str {
+    let mut flipped = model.clone();
+    match &mut flipped.muscles[muscle].path.obstacle {
+        Some((_, Obstacle::Cylinder(c))) => c.sense = -c.sense,
+        Some((_, Obstacle::DoubleCylinder { u, v })) => {
+            let c = if index == 0 { u } else { v };
+            c.sense = -c.sense;
+        }
+        Some((_, Obstacle::Stub { sense, .. })) => *sense = -*sense,
+        _ => return "all",
+    }
+    let length = |m: &Model| {
+        let mut paths = crate::path::MusclePaths::new(m);
+        paths.update(m, frames, false);
+        paths.lengths[muscle]
+    };
+    if length(model) <= length(&flipped) + 1e-12 {
+        "all"
+    } else {
+        quadrant(&surface_hint(model, frames, muscle, surface))
+    }
+}
 #[cfg(test)]
 mod tests {
     use super::*;
