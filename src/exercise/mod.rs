@@ -186,6 +186,18 @@ impl<'a> Simulator<'a> {
         Ok((force, muscles))
     }
 
+    /// The exercise force alone at `geometry` (what the search compares; the same sum as
+    /// [`Simulator::force_of`], without keeping each muscle's state).
+    fn force_only(&self, geometry: &Geometry) -> Option<f64> {
+        let mut force = geometry.gravity;
+        for (i, muscle) in self.model.muscles.iter().enumerate() {
+            let gain = geometry.gains[i];
+            let level = if gain > NEGLIGIBLE_GAIN { 1.0 } else { 0.0 };
+            force += gain * Unit::of(muscle).equilibrium(geometry.lengths[i], level).ok()?.force;
+        }
+        Some(force)
+    }
+
     /// The exercise force at posture `q` with the activations its gains call for.
     pub fn force_at(
         &self,
@@ -303,14 +315,15 @@ impl<'a> Simulator<'a> {
         let protocol = family.protocol;
         let posture = self.posture(target, protocol)?;
         let trace = &family.trace;
-        let force = |q: &[f64]| self.force_at(exercise, protocol, q).ok().map(|r| r.0);
+        let force = |q: &[f64]| {
+            self.geometry_at(protocol, q)
+                .ok()
+                .and_then(|g| self.force_only(&g))
+        };
         let forces: Vec<Option<f64>> = family
             .geometry
             .iter()
-            .map(|g| {
-                g.as_ref()
-                    .and_then(|g| self.force_of(exercise, g).ok().map(|r| r.0))
-            })
+            .map(|g| g.as_ref().and_then(|g| self.force_only(g)))
             .collect();
         // Every local maximum of the traced points is refined and the best refined one
         // taken: refining only the best point made the maximal force jump when two peaks'
