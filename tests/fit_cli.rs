@@ -187,7 +187,12 @@ fn params_restarts_and_report_do_what_they_say() {
         String::from_utf8_lossy(&out.stderr)
     );
     let fit: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(fit["runs"].as_array().unwrap().len(), 1);
+    // No restarts: one run, and a polish only when that run stopped on its iteration limit.
+    let runs = fit["runs"].as_array().unwrap();
+    assert!(
+        runs.len() == 1 || (runs.len() == 2 && runs[0]["converged"] == false),
+        "{runs:?}"
+    );
     for p in fit["parameters"].as_array().unwrap() {
         let lst = &p["tendon_slack_length_m"];
         assert_eq!(lst["fitted_parameter"], false);

@@ -193,7 +193,11 @@ impl<'a> Simulator<'a> {
         for (i, muscle) in self.model.muscles.iter().enumerate() {
             let gain = geometry.gains[i];
             let level = if gain > NEGLIGIBLE_GAIN { 1.0 } else { 0.0 };
-            force += gain * Unit::of(muscle).equilibrium(geometry.lengths[i], level).ok()?.force;
+            force += gain
+                * Unit::of(muscle)
+                    .equilibrium(geometry.lengths[i], level)
+                    .ok()?
+                    .force;
         }
         Some(force)
     }

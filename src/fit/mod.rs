@@ -21,6 +21,9 @@ use bounded_lm::{Outcome, Settings, minimize};
 use objective::{Kind, Variable, residuals, set, values, variables};
 use random::XorShift;
 
+/// The polish run's iteration budget, in multiples of a run's.
+pub const POLISH_BUDGET: usize = 10;
+
 /// How to fit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
@@ -37,7 +40,13 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Options {
-            solver: Settings::default(),
+            // 60 iterations a run: runs that need more are rarely the best, and the best one
+            // is polished to convergence (seed 1: the same Σ|error| and a lower cost than with
+            // 200, in 10.5 s instead of 15).
+            solver: Settings {
+                max_iterations: 60,
+                ..Settings::default()
+            },
             restarts: 8,
             seed: 1,
             kick: 0.15,
@@ -136,7 +145,12 @@ pub fn fit(
         };
         let best_cost = best.as_ref().map_or(f64::INFINITY, |b| b.cost);
         let mut run_best = f64::INFINITY;
-        let outcome = minimize(&start, &lo, &hi, options.solver, |x| {
+        // The polish has ten times the budget of a run: it is the one that must converge.
+        let mut solver = options.solver;
+        if polish {
+            solver.max_iterations *= POLISH_BUDGET;
+        }
+        let outcome = minimize(&start, &lo, &hi, solver, |x| {
             set(&mut work, &vars, x);
             let sim = Simulator::new(&work, gravity).ok()?;
             let exercises: Vec<ExerciseResult> = families
