@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, exactly as CI runs it (.ci/run calls this). From a fresh clone it needs
-# the Rust toolchain and python3 (with venv and pip), and reaches PyPI once for opensim==4.6.
+# the Rust toolchain and python3 (with venv and pip), and reaches PyPI once for opensim==4.6 and
+# the Debian mirrors once for Chromium (the report's browser check).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -9,6 +10,7 @@ cargo clippy --locked --all-targets -- -D warnings
 # OpenSim 4.6 from PyPI, the peer the comparison tests run against (installed once into .venv).
 MODEL_TOOL_PYTHON="$(bash scripts/opensim-env.sh)"
 export MODEL_TOOL_PYTHON
+bash scripts/browser-env.sh
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 cargo test --locked 2>&1 | tee "$log"

@@ -5,6 +5,7 @@ mod export_params;
 mod fit;
 mod import;
 mod inspect;
+mod report;
 mod schema;
 mod simulate;
 mod validate;
@@ -41,6 +42,8 @@ enum Command {
     /// Write the model's Lom, Lst and Fom into the same-named muscles of an existing OpenSim
     /// model, changing nothing else in that file.
     ExportParams(export_params::Args),
+    /// Write an HTML report with figures (SVG) and the thesis-format tables.
+    Report(report::Args),
 }
 
 /// Output format of commands that print results.
@@ -60,6 +63,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Fit(a) => fit::run(a),
         Command::Export(a) => export::run(a),
         Command::ExportParams(a) => export_params::run(a),
+        Command::Report(a) => report::run(a),
     }
 }
 

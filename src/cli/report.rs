@@ -1,0 +1,79 @@
+use super::EXIT_USAGE;
+use model_tool::report::html::{Scenario, report};
+use model_tool::report::simulation::Simulation;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The model file.
+    model: PathBuf,
+    /// The measured exercises (as for `simulate`).
+    targets: PathBuf,
+    /// The directory to write `index.html` and the SVG figures into (created if missing).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// A fitted model (e.g. from `fit`), reported beside MODEL.
+    #[arg(long)]
+    fitted: Option<PathBuf>,
+    /// Include gravity (as for `simulate`).
+    #[arg(long)]
+    gravity: bool,
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let mut models = vec![("initial", args.model.clone())];
+    if let Some(f) = &args.fitted {
+        models.push(("fitted", f.clone()));
+    }
+    let mut loaded = Vec::new();
+    for (name, path) in &models {
+        let (model, _, _) = match super::load(path) {
+            Ok(m) => m,
+            Err(code) => return code,
+        };
+        let targets = match super::simulate::targets(&model, &args.targets) {
+            Ok(t) => t,
+            Err(code) => return code,
+        };
+        let simulation = match Simulation::run(&model, &targets, args.gravity) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("{}: error: {e}", path.display());
+                return ExitCode::from(1);
+            }
+        };
+        loaded.push((*name, model, simulation));
+    }
+    let scenarios: Vec<Scenario> = loaded
+        .iter()
+        .map(|(name, model, simulation)| Scenario {
+            name,
+            model,
+            simulation,
+        })
+        .collect();
+    let files = match report(&scenarios) {
+        Ok((files, _)) => files,
+        Err(e) => {
+            eprintln!("error: cannot draw the figures: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    if let Err(e) = std::fs::create_dir_all(&args.output) {
+        eprintln!(
+            "{}: error: cannot create the directory: {e}",
+            args.output.display()
+        );
+        return ExitCode::from(EXIT_USAGE);
+    }
+    // The figures first and index.html last, so an index never points at missing files.
+    for (name, text) in files.iter().skip(1).chain(files.iter().take(1)) {
+        let path = args.output.join(name);
+        if let Err(e) = model_tool::output::write_atomic(&path, text.as_bytes()) {
+            eprintln!("{}: error: cannot write: {e}", path.display());
+            return ExitCode::from(EXIT_USAGE);
+        }
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,468 @@
+//! The report's figures: what each shows (plain data, snapshotted by the tests) and its SVG.
+//!
+//! Charts are drawn with plotters' SVG backend (text as SVG `<text>`, no fonts needed); the
+//! model views are orthographic projections written directly. Colours are the Okabe–Ito
+//! palette, which stays distinguishable with the common colour-vision deficiencies.
+
+use crate::exercise::{Activation, ExerciseResult};
+use crate::kinematics::Frames;
+use crate::model::{Model, Obstacle};
+use crate::path::MusclePaths;
+use crate::report::simulation::Simulation;
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+use plotters::prelude::*;
+use serde::Serialize;
+use std::fmt::Write;
+
+/// Okabe–Ito: black, orange, sky blue, bluish green, blue, vermillion, reddish purple.
+const PALETTE: [RGBColor; 7] = [
+    RGBColor(0, 0, 0),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 158, 115),
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(204, 121, 167),
+];
+/// Active and passive muscle paths (the thesis's red and blue, as vermillion and blue).
+const ACTIVE: &str = "#D55E00";
+const PASSIVE: &str = "#0072B2";
+
+/// Measured and simulated exercise forces (the thesis's Figure 28 / B.1–B.5).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ForceFigure {
+    pub exercises: Vec<String>,
+    pub measured_n: Vec<f64>,
+    /// (scenario, force per exercise).
+    pub simulated_n: Vec<(String, Vec<f64>)>,
+}
+
+impl ForceFigure {
+    pub fn new(scenarios: &[(&str, &Simulation)]) -> Self {
+        let first = scenarios[0].1;
+        ForceFigure {
+            exercises: first.exercises.iter().map(|e| e.exercise.clone()).collect(),
+            measured_n: first.exercises.iter().map(|e| e.target.force).collect(),
+            simulated_n: scenarios
+                .iter()
+                .map(|(name, s)| {
+                    (
+                        name.to_string(),
+                        s.exercises.iter().map(|e| e.force).collect(),
+                    )
+                })
+                .collect(),
+        }
+    }
+
+    pub fn svg(&self) -> Result<String, String> {
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, (960, 480)).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| e.to_string())?;
+            let n = self.exercises.len();
+            let top = self
+                .measured_n
+                .iter()
+                .chain(self.simulated_n.iter().flat_map(|(_, v)| v))
+                .fold(0.0f64, |a, &b| a.max(b))
+                * 1.3;
+            let mut chart = ChartBuilder::on(&root)
+                .caption(
+                    "Exercise forces: measured and simulated",
+                    ("sans-serif", 20),
+                )
+                .margin(12)
+                .x_label_area_size(60)
+                .y_label_area_size(70)
+                .build_cartesian_2d(0f64..n as f64, 0f64..top.max(1.0))
+                .map_err(|e| e.to_string())?;
+            let names = self.exercises.clone();
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                // Twice as many labels as groups puts key points on the half-integers, the
+                // groups' centres, where the names go.
+                .x_labels(2 * n + 1)
+                .x_label_formatter(&|x| {
+                    let k = x.floor() as usize;
+                    if (x - k as f64 - 0.5).abs() < 1e-9 {
+                        names.get(k).cloned().unwrap_or_default()
+                    } else {
+                        String::new()
+                    }
+                })
+                .y_desc("force (N)")
+                .x_desc("exercise")
+                .draw()
+                .map_err(|e| e.to_string())?;
+            let groups = 1 + self.simulated_n.len();
+            let width = 0.8 / groups as f64;
+            let series: Vec<(&str, &Vec<f64>)> = std::iter::once(("measured", &self.measured_n))
+                .chain(self.simulated_n.iter().map(|(s, v)| (s.as_str(), v)))
+                .collect();
+            for (g, (label, values)) in series.iter().enumerate() {
+                let colour = PALETTE[g % PALETTE.len()];
+                chart
+                    .draw_series(values.iter().enumerate().map(|(k, &v)| {
+                        let x0 = k as f64 + 0.1 + g as f64 * width;
+                        Rectangle::new([(x0, 0.0), (x0 + width, v)], colour.filled())
+                    }))
+                    .map_err(|e| e.to_string())?
+                    .label(*label)
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 10, y + 5)], colour.filled())
+                    });
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| e.to_string())?;
+            root.present().map_err(|e| e.to_string())?;
+        }
+        Ok(out)
+    }
+}
+
+/// One value per muscle and exercise, drawn as a grid of cells (Figures 33–38).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct MuscleFigure {
+    pub title: String,
+    pub quantity: String,
+    pub muscles: Vec<String>,
+    pub exercises: Vec<String>,
+    /// [muscle][exercise].
+    pub values: Vec<Vec<f64>>,
+}
+
+impl MuscleFigure {
+    pub fn new(
+        title: &str,
+        quantity: &str,
+        model: &Model,
+        s: &Simulation,
+        value: impl Fn(usize, &ExerciseResult) -> f64,
+    ) -> Self {
+        MuscleFigure {
+            title: title.into(),
+            quantity: quantity.into(),
+            muscles: model.muscles.iter().map(|m| m.name.clone()).collect(),
+            exercises: s.exercises.iter().map(|e| e.exercise.clone()).collect(),
+            values: (0..model.muscles.len())
+                .map(|i| s.exercises.iter().map(|e| value(i, e)).collect())
+                .collect(),
+        }
+    }
+
+    pub fn svg(&self) -> Result<String, String> {
+        let (nm, ne) = (self.muscles.len(), self.exercises.len());
+        let (min, max) = self
+            .values
+            .iter()
+            .flatten()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        let range = (max - min).max(1e-12);
+        let mut out = String::new();
+        {
+            let root =
+                SVGBackend::with_string(&mut out, (960, 120 + 24 * nm as u32)).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| e.to_string())?;
+            let mut chart = ChartBuilder::on(&root)
+                .caption(
+                    format!("{} ({})", self.title, self.quantity),
+                    ("sans-serif", 20),
+                )
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(80)
+                .build_cartesian_2d(0f64..ne as f64, 0f64..nm as f64)
+                .map_err(|e| e.to_string())?;
+            let (muscles, exercises) = (self.muscles.clone(), self.exercises.clone());
+            let centre = |x: f64| (x - x.floor() - 0.5).abs() < 1e-9;
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_labels(2 * ne + 1)
+                .y_labels(2 * nm + 1)
+                .x_label_formatter(&|x| {
+                    if centre(*x) {
+                        exercises
+                            .get(x.floor() as usize)
+                            .cloned()
+                            .unwrap_or_default()
+                    } else {
+                        String::new()
+                    }
+                })
+                .y_label_formatter(&|y| {
+                    if centre(*y) {
+                        muscles
+                            .get(nm - 1 - y.floor() as usize)
+                            .cloned()
+                            .unwrap_or_default()
+                    } else {
+                        String::new()
+                    }
+                })
+                .draw()
+                .map_err(|e| e.to_string())?;
+            for (i, row) in self.values.iter().enumerate() {
+                let y = (nm - 1 - i) as f64;
+                for (k, &v) in row.iter().enumerate() {
+                    // Shade from white (the smallest value) to blue (the largest); the number is
+                    // printed too.
+                    let t = ((v - min) / range).clamp(0.0, 1.0);
+                    let shade = |c: u8| (255.0 - t * (255.0 - c as f64)) as u8;
+                    let colour = RGBColor(shade(0), shade(114), shade(178));
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new(
+                            [(k as f64, y), (k as f64 + 1.0, y + 1.0)],
+                            colour.filled(),
+                        )))
+                        .map_err(|e| e.to_string())?;
+                    let ink = if t > 0.55 { WHITE } else { BLACK };
+                    chart
+                        .draw_series(std::iter::once(Text::new(
+                            format!("{v:.2}"),
+                            (k as f64 + 0.3, y + 0.7),
+                            ("sans-serif", 12).into_font().color(&ink),
+                        )))
+                        .map_err(|e| e.to_string())?;
+                }
+            }
+            root.present().map_err(|e| e.to_string())?;
+        }
+        Ok(out)
+    }
+}
+
+/// An orthographic view direction: the screen's right and up in the ground frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum View {
+    /// From the front: the subject's right on the viewer's left (x is anterior, z is right).
+    Anterior,
+    /// From the right side: anterior to the viewer's right.
+    Lateral,
+}
+
+impl View {
+    fn axes(self) -> (Vector3<f64>, Vector3<f64>) {
+        match self {
+            View::Anterior => (-Vector3::z(), Vector3::y()),
+            View::Lateral => (Vector3::x(), Vector3::y()),
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            View::Anterior => "anterior",
+            View::Lateral => "lateral",
+        }
+    }
+}
+
+/// The model at one exercise posture, in one view (Figures 17, 21, 22, 39): bones as markers and
+/// the segments between joint centres, the ellipsoid's outline, the obstacles, and the muscle
+/// paths, active in vermillion, passive in blue.
+pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String {
+    let mut frames = Frames::new(model);
+    frames.update(model, &result.coordinates);
+    let paths = MusclePaths::new(model);
+    let (right, up) = view.axes();
+    let project = |p: &Vector3<f64>| Vector2::new(right.dot(p), up.dot(p));
+    // Everything drawn, to fit the view.
+    let mut lines: Vec<(Vec<Vector2<f64>>, &str, f64)> = Vec::new();
+    for (i, m) in model.muscles.iter().enumerate() {
+        let pts: Vec<Vector2<f64>> = paths
+            .points(model, &frames, i)
+            .iter()
+            .map(project)
+            .collect();
+        let colour = if result.muscles[i].activation == Activation::On {
+            ACTIVE
+        } else {
+            PASSIVE
+        };
+        let _ = m;
+        lines.push((pts, colour, 1.5));
+    }
+    let mut bones: Vec<Vec<Vector2<f64>>> = Vec::new();
+    for j in &model.joints {
+        let centre = frames.point(j.parent, &j.location);
+        bones.push(vec![
+            project(&frames.origin[j.parent]),
+            project(&centre),
+            project(&frames.origin[j.child]),
+        ]);
+    }
+    let markers: Vec<Vector2<f64>> = model
+        .markers
+        .iter()
+        .map(|mk| project(&frames.point(mk.body, &mk.location)))
+        .collect();
+    // The ellipsoid's outline: the orthographic shadow of x'A x = 1 is the ellipse with shape
+    // matrix (P A⁻¹ Pᵀ)⁻¹, P the view's two rows; drawn as L·(cos t, sin t), L L' = P A⁻¹ Pᵀ.
+    let mut outlines: Vec<Vec<Vector2<f64>>> = Vec::new();
+    for c in &model.constraints {
+        let r = Matrix3::from(frames.rotation[c.body]) * c.orientation.matrix();
+        let inverse = r * Matrix3::from_diagonal(&c.radii.component_mul(&c.radii)) * r.transpose();
+        let p = nalgebra::Matrix2x3::from_rows(&[right.transpose(), up.transpose()]);
+        let shadow: Matrix2<f64> = p * inverse * p.transpose();
+        let centre = project(&frames.point(c.body, &c.center));
+        if let Some(l) = shadow.cholesky() {
+            let l = l.l();
+            outlines.push(
+                (0..=72)
+                    .map(|k| {
+                        let t = k as f64 * std::f64::consts::TAU / 72.0;
+                        centre + l * Vector2::new(t.cos(), t.sin())
+                    })
+                    .collect(),
+            );
+        }
+    }
+    // Obstacles: a cylinder as its axis drawn as wide as its diameter, a sphere as a circle.
+    let mut obstacles: Vec<(Vec<Vector2<f64>>, f64)> = Vec::new();
+    let mut spheres: Vec<(Vector2<f64>, f64)> = Vec::new();
+    for m in &model.muscles {
+        let Some((_, o)) = &m.path.obstacle else {
+            continue;
+        };
+        let mut cylinder = |c: &crate::model::CylinderObstacle| {
+            let placement = crate::path::Placement::new(&frames, &c.frame);
+            let half = 0.5 * c.length.unwrap_or(0.1);
+            let a = placement.to_ground(&Vector3::new(0.0, 0.0, -half));
+            let b = placement.to_ground(&Vector3::new(0.0, 0.0, half));
+            obstacles.push((vec![project(&a), project(&b)], c.radius));
+        };
+        match o {
+            Obstacle::Cylinder(c) => cylinder(c),
+            Obstacle::DoubleCylinder { u, v } => {
+                cylinder(u);
+                cylinder(v);
+            }
+            Obstacle::Sphere { frame, radius } | Obstacle::Stub { frame, radius, .. } => {
+                let centre =
+                    crate::path::Placement::new(&frames, frame).to_ground(&Vector3::zeros());
+                spheres.push((project(&centre), *radius));
+            }
+        }
+    }
+    let all = lines
+        .iter()
+        .flat_map(|l| l.0.iter())
+        .chain(bones.iter().flatten())
+        .chain(markers.iter())
+        .chain(outlines.iter().flatten());
+    let (mut lo, mut hi) = (
+        Vector2::repeat(f64::INFINITY),
+        Vector2::repeat(f64::NEG_INFINITY),
+    );
+    for p in all {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    let span = (hi - lo).max().max(1e-6) * 1.1;
+    let mid = 0.5 * (lo + hi);
+    let size = 480.0;
+    let to_px = |p: &Vector2<f64>| {
+        (
+            size * (0.5 + (p.x - mid.x) / span),
+            size * (0.5 - (p.y - mid.y) / span) + 30.0,
+        )
+    };
+    let scale = size / span;
+    let polyline = |o: &mut String, pts: &[Vector2<f64>], colour: &str, width: f64, extra: &str| {
+        let d: Vec<String> = pts
+            .iter()
+            .map(|p| {
+                let (x, y) = to_px(p);
+                format!("{x:.1},{y:.1}")
+            })
+            .collect();
+        let _ = writeln!(
+            o,
+            "<polyline points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"{width:.1}\" {extra}/>",
+            d.join(" ")
+        );
+    };
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\">",
+        w = size as u32,
+        h = size as u32 + 80
+    );
+    let _ = writeln!(o, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    let _ = writeln!(
+        o,
+        "<text x=\"10\" y=\"20\" font-size=\"16\">{} — {} view</text>",
+        result.exercise,
+        view.name()
+    );
+    for outline in &outlines {
+        polyline(&mut o, outline, "#999999", 1.0, "stroke-dasharray=\"4 3\"");
+    }
+    for (axis, radius) in &obstacles {
+        // Faint, so the paths over them stay readable; the axis itself as a thin line.
+        polyline(
+            &mut o,
+            axis,
+            "#999999",
+            2.0 * radius * scale,
+            "stroke-opacity=\"0.12\" stroke-linecap=\"round\"",
+        );
+        polyline(&mut o, axis, "#999999", 0.8, "");
+    }
+    for (centre, radius) in &spheres {
+        let (x, y) = to_px(centre);
+        let _ = writeln!(
+            o,
+            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{:.1}\" fill=\"#999999\" fill-opacity=\"0.12\" stroke=\"#999999\" stroke-width=\"0.8\"/>",
+            radius * scale
+        );
+    }
+    for b in &bones {
+        polyline(&mut o, b, "#000000", 3.0, "stroke-linejoin=\"round\"");
+    }
+    for (pts, colour, width) in &lines {
+        polyline(&mut o, pts, colour, *width, "");
+    }
+    for p in &markers {
+        let (x, y) = to_px(p);
+        let _ = writeln!(
+            o,
+            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3\" fill=\"#000000\"/>"
+        );
+    }
+    // Legend and scale.
+    let y = size + 45.0;
+    let _ = writeln!(
+        o,
+        "<line x1=\"10\" y1=\"{y}\" x2=\"30\" y2=\"{y}\" stroke=\"{ACTIVE}\" stroke-width=\"3\"/><text x=\"35\" y=\"{}\" font-size=\"12\">active</text>",
+        y + 4.0
+    );
+    let _ = writeln!(
+        o,
+        "<line x1=\"90\" y1=\"{y}\" x2=\"110\" y2=\"{y}\" stroke=\"{PASSIVE}\" stroke-width=\"3\"/><text x=\"115\" y=\"{}\" font-size=\"12\">passive</text>",
+        y + 4.0
+    );
+    let _ = writeln!(
+        o,
+        "<line x1=\"180\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#000000\" stroke-width=\"2\"/><text x=\"{}\" y=\"{}\" font-size=\"12\">0.1 m</text>",
+        180.0 + 0.1 * scale,
+        185.0 + 0.1 * scale,
+        y + 4.0
+    );
+    let _ = writeln!(
+        o,
+        "<text x=\"10\" y=\"{}\" font-size=\"12\">bones: black (joint centres, markers); thorax ellipsoid: dashed; obstacles: grey</text>",
+        y + 24.0
+    );
+    let _ = writeln!(o, "</svg>");
+    o
+}

@@ -1,0 +1,129 @@
+//! The HTML report: `index.html` with the figures (SVG files beside it, referenced by name) and
+//! the thesis-format tables, self-contained (no scripts, fonts or anything else from a network).
+
+use super::figures::{ForceFigure, MuscleFigure, View, model_view};
+use super::simulation::{Simulation, to_tables};
+use crate::model::Model;
+use serde::Serialize;
+use std::fmt::Write;
+
+/// A muscle figure's value for muscle `i` at an exercise.
+type PerMuscle<'a> = Box<dyn Fn(usize, &crate::exercise::ExerciseResult) -> f64 + 'a>;
+
+/// One scenario of the report: a model and its simulation.
+pub struct Scenario<'a> {
+    pub name: &'a str,
+    pub model: &'a Model,
+    pub simulation: &'a Simulation,
+}
+
+/// The figures' data, as the tests snapshot them.
+#[derive(Serialize)]
+pub struct FigureData {
+    pub forces: ForceFigure,
+    pub muscles: Vec<(String, MuscleFigure)>,
+}
+
+/// The files of a report: (file name, contents), `index.html` first; and the figures' data.
+pub fn report(scenarios: &[Scenario]) -> Result<(Vec<(String, String)>, FigureData), String> {
+    let forces = ForceFigure::new(
+        &scenarios
+            .iter()
+            .map(|s| (s.name, s.simulation))
+            .collect::<Vec<_>>(),
+    );
+    let mut files: Vec<(String, String)> = vec![("forces.svg".into(), forces.svg()?)];
+    let mut muscles = Vec::new();
+    let mut body = String::new();
+    let _ = writeln!(
+        body,
+        "<h2>Exercise forces</h2>\n<p>Measured and simulated maximal forces per exercise (the thesis's Figure 28, B.1–B.5).</p>\n<img src=\"forces.svg\" alt=\"exercise forces, measured and simulated\">"
+    );
+    for s in scenarios {
+        let m = s.model;
+        let per_muscle: [(&str, &str, &str, PerMuscle); 4] = [
+            (
+                "fibre",
+                "Fibre length",
+                "l / Lom",
+                Box::new(|i, e| e.muscles[i].state.normalized_fiber_length),
+            ),
+            (
+                "tendon",
+                "Tendon length",
+                "l_T / Lst",
+                Box::new(|i, e| {
+                    e.muscles[i].state.tendon_length / m.muscles[i].tendon_slack_length.value
+                }),
+            ),
+            (
+                "active",
+                "Active muscle force",
+                "F / Fom",
+                Box::new(|i, e| {
+                    e.muscles[i].state.active_force / m.muscles[i].max_isometric_force()
+                }),
+            ),
+            (
+                "passive",
+                "Passive muscle force",
+                "F / Fom",
+                Box::new(|i, e| {
+                    e.muscles[i].state.passive_force / m.muscles[i].max_isometric_force()
+                }),
+            ),
+        ];
+        let _ = writeln!(body, "<h2>Scenario: {}</h2>", esc(s.name));
+        for (key, title, quantity, value) in per_muscle {
+            let figure = MuscleFigure::new(title, quantity, m, s.simulation, value);
+            let file = format!("{}_{key}.svg", s.name);
+            files.push((file.clone(), figure.svg()?));
+            let _ = writeln!(
+                body,
+                "<h3>{title} per muscle and exercise ({quantity})</h3>\n<img src=\"{file}\" alt=\"{title}, {}\">",
+                esc(s.name)
+            );
+            muscles.push((format!("{}_{key}", s.name), figure));
+        }
+        let _ = writeln!(
+            body,
+            "<h3>The model at each exercise posture</h3>\n<div class=\"views\">"
+        );
+        for e in &s.simulation.exercises {
+            for view in [View::Anterior, View::Lateral] {
+                let file = format!("{}_{}_{}.svg", s.name, e.exercise, view.name());
+                files.push((file.clone(), model_view(m, e, view)));
+                let _ = writeln!(
+                    body,
+                    "<img src=\"{file}\" alt=\"{} at {}, {} view\">",
+                    esc(s.name),
+                    esc(&e.exercise),
+                    view.name()
+                );
+            }
+        }
+        let _ = writeln!(
+            body,
+            "</div>\n<h3>Tables</h3>\n<pre>{}</pre>",
+            esc(&to_tables(m, s.simulation))
+        );
+    }
+    let mut index = String::new();
+    let _ = writeln!(
+        index,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>model-tool report: {}</title>\n<style>\nbody {{ font-family: sans-serif; margin: 2em; color: #111; }}\nimg {{ max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }}\n.views img {{ width: 32%; }}\npre {{ font-size: 12px; overflow-x: auto; background: #f7f7f7; padding: 1em; }}\n</style>\n</head>\n<body>\n<h1>model-tool report: {}</h1>",
+        esc(&scenarios[0].model.name),
+        esc(&scenarios[0].model.name)
+    );
+    index.push_str(&body);
+    index.push_str("</body>\n</html>\n");
+    files.insert(0, ("index.html".into(), index));
+    Ok((files, FigureData { forces, muscles }))
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}

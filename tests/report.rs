@@ -1,0 +1,172 @@
+//! `model-tool report`: every SVG is well-formed and referenced by `index.html`, nothing loads
+//! from a network, the figures' data are snapshotted, and the page renders in a real browser
+//! (Debian's Chromium, headless: `scripts/test.sh` installs it; MODEL_TOOL_NO_BROWSER=1 skips
+//! that part on purpose).
+
+mod common;
+
+use common::tool;
+use model_tool::report::html::{Scenario, report};
+use model_tool::report::simulation::Simulation;
+use std::process::Command;
+
+/// Reads every event of `text` as XML; the first error, if any.
+fn xml_error(text: &str) -> Option<String> {
+    let mut reader = quick_xml::Reader::from_str(text);
+    reader.config_mut().check_end_names = true;
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Eof) => return None,
+            Ok(_) => {}
+            Err(e) => return Some(format!("{e} at byte {}", reader.error_position())),
+        }
+    }
+}
+
+#[test]
+fn the_report_is_self_contained_well_formed_and_renders() {
+    let dir = common::scratch_dir("report");
+    let out = tool(&[
+        "report",
+        "models/shoulder_girdle.xml",
+        "models/targets/garner_shim_male.csv",
+        "-o",
+        dir.to_str().unwrap(),
+        "--fitted",
+        "models/shoulder_girdle.xml",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let mut files: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    let svgs: Vec<&String> = files.iter().filter(|f| f.ends_with(".svg")).collect();
+    // Forces, then per scenario 4 muscle figures and 12 exercises × 2 views.
+    assert_eq!(svgs.len(), 1 + 2 * (4 + 24), "{files:?}");
+    for f in &svgs {
+        let text = std::fs::read_to_string(dir.join(f)).unwrap();
+        assert_eq!(xml_error(&text), None, "{f} is not well-formed");
+        assert!(
+            index.contains(&format!("src=\"{f}\"")),
+            "{f} is not in index.html"
+        );
+    }
+    // Everything index.html references exists beside it.
+    for part in index.split("src=\"").skip(1) {
+        let name = part.split('"').next().unwrap();
+        assert!(
+            dir.join(name).exists(),
+            "index.html references a missing {name}"
+        );
+    }
+    // Nothing from a network: no scripts, no external URLs (the SVG namespace is a name, not a
+    // load).
+    for (name, text) in std::iter::once(("index.html".to_string(), index.clone())).chain(
+        svgs.iter()
+            .map(|f| (f.to_string(), std::fs::read_to_string(dir.join(f)).unwrap())),
+    ) {
+        let cleaned = text.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
+        for bad in ["http://", "https://", "<script", "@import", "url("] {
+            assert!(!cleaned.contains(bad), "{name} contains {bad}");
+        }
+    }
+    browser_renders(&dir);
+}
+
+/// Headless Chromium opens index.html without a load error and draws something.
+fn browser_renders(dir: &std::path::Path) {
+    let chromium = std::path::Path::new("/usr/bin/chromium");
+    if !chromium.exists() {
+        if std::env::var("MODEL_TOOL_NO_BROWSER").as_deref() == Ok("1") {
+            eprintln!("browser check skipped (MODEL_TOOL_NO_BROWSER=1)");
+            return;
+        }
+        panic!(
+            "Chromium is needed for this test: `bash scripts/test.sh` installs it, or set MODEL_TOOL_NO_BROWSER=1 to skip"
+        );
+    }
+    let shot = dir.join("shot.png");
+    let profile = dir.join("chromium-profile");
+    let out = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--enable-logging=stderr",
+            "--window-size=1200,1600",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("--screenshot={}", shot.display()))
+        .arg(format!("file://{}", dir.join("index.html").display()))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let log = String::from_utf8_lossy(&out.stderr);
+    for bad in ["Failed to load resource", "ERR_FILE_NOT_FOUND", "Uncaught"] {
+        assert!(!log.contains(bad), "Chromium reported a page error: {log}");
+    }
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&shot).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    let pixels = &pixels[..info.buffer_size()];
+    let first = &pixels[..4];
+    let differing = pixels.chunks(4).filter(|p| p != &first).count();
+    // Not blank: the headings, the chart and the tables cover well over 1 % of the page.
+    assert!(
+        differing * 100 > pixels.len() / 4,
+        "the screenshot is (nearly) blank: {differing} pixels differ"
+    );
+}
+
+#[test]
+fn the_figures_data() {
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
+    let (files, data) = report(&[Scenario {
+        name: "initial",
+        model: &m,
+        simulation: &s,
+    }])
+    .unwrap();
+    assert_eq!(files[0].0, "index.html");
+    // Rounded to 1e-4 for reading: the data are what the figures draw.
+    let mut json = serde_json::to_value(&data).unwrap();
+    fn round(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Number(n) => {
+                if let Some(x) = n.as_f64() {
+                    *v = serde_json::json!((x * 1e4).round() / 1e4);
+                }
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(round),
+            serde_json::Value::Object(o) => o.values_mut().for_each(round),
+            _ => {}
+        }
+    }
+    round(&mut json);
+    // The forces figure shows the simulation's forces, the fibre figure its fibre lengths.
+    assert_eq!(data.forces.simulated_n[0].1[0], s.exercises[0].force);
+    assert_eq!(
+        data.muscles[0].1.values[3][7],
+        s.exercises[7].muscles[3].state.normalized_fiber_length
+    );
+    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+        insta::assert_json_snapshot!("report_figures_initial", json);
+    });
+}
