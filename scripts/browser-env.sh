@@ -6,6 +6,10 @@ if [ -x /usr/bin/chromium ]; then
     exit 0
 fi
 export DEBIAN_FRONTEND=noninteractive
-apt-get install -y --no-install-recommends chromium >/dev/null 2>&1 \
-    || { apt-get update >/dev/null && apt-get install -y --no-install-recommends chromium >/dev/null; }
+as_root=()
+if [ "$(id -u)" != 0 ]; then
+    as_root=(sudo -E)
+fi
+"${as_root[@]}" apt-get install -y --no-install-recommends chromium >/dev/null 2>&1 \
+    || { "${as_root[@]}" apt-get update >/dev/null && "${as_root[@]}" apt-get install -y --no-install-recommends chromium >/dev/null; }
 /usr/bin/chromium --version >&2
