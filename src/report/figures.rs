@@ -357,7 +357,9 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
         .flat_map(|l| l.0.iter())
         .chain(bones.iter().flatten())
         .chain(markers.iter())
-        .chain(outlines.iter().flatten());
+        .chain(outlines.iter().flatten())
+        .chain(obstacles.iter().flat_map(|(axis, _)| axis.iter()))
+        .chain(spheres.iter().map(|(c, _)| c));
     let (mut lo, mut hi) = (
         Vector2::repeat(f64::INFINITY),
         Vector2::repeat(f64::NEG_INFINITY),
@@ -408,21 +410,34 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
         polyline(&mut o, outline, "#999999", 1.0, "stroke-dasharray=\"4 3\"");
     }
     for (axis, radius) in &obstacles {
-        // Faint, so the paths over them stay readable; the axis itself as a thin line.
-        polyline(
-            &mut o,
-            axis,
-            "#999999",
-            2.0 * radius * scale,
-            "stroke-opacity=\"0.12\" stroke-linecap=\"round\"",
-        );
-        polyline(&mut o, axis, "#999999", 0.8, "");
+        // A cylinder's orthographic outline: the rectangle of its diameter along the projected
+        // axis (a circle when the axis points at the viewer), in thin grey so overlapping
+        // obstacles stay apart and the paths over them readable.
+        let (a, b) = (axis[0], axis[1]);
+        let along = b - a;
+        if along.norm() < 1e-3 * radius.max(1e-9) {
+            let (x, y) = to_px(&a);
+            let _ = writeln!(
+                o,
+                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{:.1}\" fill=\"none\" stroke=\"#999999\" stroke-width=\"0.8\"/>",
+                radius * scale
+            );
+        } else {
+            let n = Vector2::new(-along.y, along.x).normalize() * *radius;
+            polyline(
+                &mut o,
+                &[a + n, b + n, b - n, a - n, a + n],
+                "#999999",
+                0.8,
+                "",
+            );
+        }
     }
     for (centre, radius) in &spheres {
         let (x, y) = to_px(centre);
         let _ = writeln!(
             o,
-            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{:.1}\" fill=\"#999999\" fill-opacity=\"0.12\" stroke=\"#999999\" stroke-width=\"0.8\"/>",
+            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{:.1}\" fill=\"none\" stroke=\"#999999\" stroke-width=\"0.8\"/>",
             radius * scale
         );
     }
