@@ -218,6 +218,17 @@ fn params_restarts_and_report_do_what_they_say() {
     assert_eq!(std::fs::read(report.join("fit.json")).unwrap(), out.stdout);
     let tables = std::fs::read_to_string(report.join("fit.txt")).unwrap();
     assert!(tables.contains("Table 9:") && tables.contains("Table 10:"));
+    // The HTML report of the run, both scenarios.
+    let index = std::fs::read_to_string(report.join("index.html")).unwrap();
+    for figure in [
+        "forces.svg",
+        "initial_fibre.svg",
+        "fitted_fibre.svg",
+        "fitted_elev_lo_anterior.svg",
+    ] {
+        assert!(index.contains(&format!("src=\"{figure}\"")), "{figure}");
+        assert!(report.join(figure).exists(), "{figure}");
+    }
     for csv in ["exercises.csv", "poses.csv"] {
         let text = std::fs::read_to_string(report.join(csv)).unwrap();
         assert!(text.lines().count() >= 13, "{csv}: {text}");

@@ -55,7 +55,8 @@ pub struct Args {
     #[arg(long, default_value_t = Options::default().solver.max_iterations)]
     max_iterations: usize,
     /// Also write the run's tables (fit.txt), JSON (fit.json), the fitted model's exercises
-    /// (exercises.csv) and postures (poses.csv) into this directory (created if missing).
+    /// (exercises.csv) and postures (poses.csv), and the HTML report of the initial and fitted
+    /// models (index.html with SVG figures) into this directory (created if missing).
     #[arg(long)]
     report: Option<PathBuf>,
 }
@@ -189,7 +190,7 @@ pub fn run(args: Args) -> ExitCode {
     let tables = to_tables(&model, &fit);
     let json = to_json(&model, &fit);
     if let Some(dir) = &args.report
-        && let Err(code) = write_report(dir, &fit, &tables, &json)
+        && let Err(code) = write_report(dir, &model, &fit, &tables, &json)
     {
         return code;
     }
@@ -218,10 +219,12 @@ fn progress_bar(runs: usize) -> Option<indicatif::ProgressBar> {
 /// The run's files in `dir`, each written atomically.
 fn write_report(
     dir: &Path,
+    initial: &model_tool::model::Model,
     fit: &model_tool::fit::Fit,
     tables: &str,
     json: &str,
 ) -> Result<(), ExitCode> {
+    use model_tool::report::html::{Scenario, report};
     if let Err(e) = std::fs::create_dir_all(dir) {
         eprintln!(
             "{}: error: cannot create the report directory: {e}",
@@ -229,20 +232,42 @@ fn write_report(
         );
         return Err(ExitCode::from(EXIT_USAGE));
     }
-    let files = [
-        ("fit.txt", tables.to_string()),
-        ("fit.json", json.to_string()),
+    // The HTML report of the run (docs/report.md): the initial and the fitted model.
+    let html = match report(&[
+        Scenario {
+            name: "initial",
+            model: initial,
+            simulation: &fit.initial,
+        },
+        Scenario {
+            name: "fitted",
+            model: &fit.model,
+            simulation: &fit.fitted,
+        },
+    ]) {
+        Ok((files, _)) => files,
+        Err(e) => {
+            eprintln!("error: cannot draw the report's figures: {e}");
+            return Err(ExitCode::from(1));
+        }
+    };
+    let mut files = vec![
+        ("fit.txt".to_string(), tables.to_string()),
+        ("fit.json".to_string(), json.to_string()),
         (
-            "exercises.csv",
+            "exercises.csv".to_string(),
             model_tool::report::simulation::to_csv(&fit.model, &fit.fitted),
         ),
         (
-            "poses.csv",
+            "poses.csv".to_string(),
             model_tool::report::simulation::to_poses_csv(&fit.model, &fit.fitted),
         ),
     ];
+    // The figures, then index.html last, so an index never points at a missing file.
+    files.extend(html.iter().skip(1).cloned());
+    files.extend(html.into_iter().take(1));
     for (name, text) in files {
-        let path = dir.join(name);
+        let path = dir.join(&name);
         if let Err(e) = model_tool::output::write_atomic(&path, text.as_bytes()) {
             eprintln!("{}: error: cannot write: {e}", path.display());
             return Err(ExitCode::from(EXIT_USAGE));
