@@ -241,26 +241,55 @@ impl MuscleFigure {
     }
 }
 
-/// An orthographic view direction: the screen's right and up in the ground frame.
+/// An orthographic view: from the front, or from the subject's right side.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum View {
-    /// From the front: the subject's right on the viewer's left (x is anterior, z is right).
+    /// From the front: the subject's right on the viewer's left.
     Anterior,
-    /// From the right side: anterior to the viewer's right.
+    /// From the subject's right side: anterior to the viewer's right.
     Lateral,
 }
 
 impl View {
-    fn axes(self) -> (Vector3<f64>, Vector3<f64>) {
+    /// The screen's right and up in the ground frame, from the model's anatomical directions
+    /// (lateral, up, anterior).
+    fn axes(self, anatomy: &Anatomy) -> (Vector3<f64>, Vector3<f64>) {
         match self {
-            View::Anterior => (-Vector3::z(), Vector3::y()),
-            View::Lateral => (Vector3::x(), Vector3::y()),
+            View::Anterior => (-anatomy.lateral, anatomy.up),
+            View::Lateral => (anatomy.anterior, anatomy.up),
         }
     }
     pub fn name(self) -> &'static str {
         match self {
             View::Anterior => "anterior",
             View::Lateral => "lateral",
+        }
+    }
+}
+
+/// The thorax's anatomical directions in the ground frame.
+pub struct Anatomy {
+    pub lateral: Vector3<f64>,
+    pub up: Vector3<f64>,
+    pub anterior: Vector3<f64>,
+}
+
+impl Anatomy {
+    /// From the model's angle measures, which define them (design §4.6: elevation is
+    /// atan2(v·up, v·lateral), protraction atan2(v·anterior, v·lateral)); without protocols,
+    /// OpenSim's convention (x anterior, y up, z to the right).
+    pub fn of(model: &Model) -> Self {
+        match model.protocols.first() {
+            Some(p) => Anatomy {
+                lateral: p.protraction.zero.into_inner(),
+                up: p.elevation.toward.into_inner(),
+                anterior: p.protraction.toward.into_inner(),
+            },
+            None => Anatomy {
+                lateral: Vector3::z(),
+                up: Vector3::y(),
+                anterior: Vector3::x(),
+            },
         }
     }
 }
@@ -272,7 +301,7 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
     let mut frames = Frames::new(model);
     frames.update(model, &result.coordinates);
     let paths = MusclePaths::new(model);
-    let (right, up) = view.axes();
+    let (right, up) = view.axes(&Anatomy::of(model));
     let project = |p: &Vector3<f64>| Vector2::new(right.dot(p), up.dot(p));
     // Everything drawn, to fit the view.
     let mut lines: Vec<(Vec<Vector2<f64>>, &str, f64)> = Vec::new();
