@@ -39,3 +39,18 @@ fn fit_all_12_first_run_only(bencher: divan::Bencher) {
     };
     bencher.bench_local(|| run(&options));
 }
+
+/// One evaluation of the fit's objective: the maximal forces of the 12 exercises along their
+/// once-traced families (what each of the fit's evaluations repeats).
+#[divan::bench(sample_count = 20)]
+fn one_evaluation_12_exercises(bencher: divan::Bencher) {
+    use model_tool::report::simulation::Simulation;
+    let m = common::default_model();
+    let targets = common::garner_shim_targets(&m);
+    let families = Simulation::families(&m, &targets, false).unwrap();
+    bencher.bench_local(|| {
+        Simulation::run_on(&m, divan::black_box(&families), false)
+            .unwrap()
+            .total_abs_error_pct()
+    });
+}

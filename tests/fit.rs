@@ -83,6 +83,34 @@ fn the_all_12_fit_reaches_the_thesis_optimum_with_muscles_near_their_optimal_len
     for (name, mean) in mean_fibre_lengths(&f) {
         assert!((0.6..=1.4).contains(&mean), "{name}: mean l/Lom {mean:.3}");
     }
+    // The goal on antagonists (the thesis's optimum leaned on up to 455 N of passive
+    // force): no inactive muscle's passive force above 5 % of the exercise's active muscle force.
+    let mut worst = (0.0f64, String::new());
+    for e in &f.fitted.exercises {
+        let active: f64 = e
+            .muscles
+            .iter()
+            .filter(|m| m.activation == model_tool::exercise::Activation::On)
+            .map(|m| m.state.force)
+            .sum();
+        for (i, mu) in e.muscles.iter().enumerate() {
+            if mu.activation != model_tool::exercise::Activation::On {
+                let share = mu.state.passive_force / active;
+                if share > worst.0 {
+                    worst = (
+                        share,
+                        format!("{} at {}", f.model.muscles[i].name, e.exercise),
+                    );
+                }
+            }
+        }
+    }
+    eprintln!(
+        "largest inactive passive force: {:.1} % ({})",
+        100.0 * worst.0,
+        worst.1
+    );
+    assert!(worst.0 <= 0.05, "{worst:?}");
     snapshot("fit_default_all_12", &m, &f);
 }
 

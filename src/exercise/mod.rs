@@ -11,7 +11,7 @@ use crate::dynamics::{Apparatus, ApparatusError};
 use crate::format::targets::Target;
 use crate::kinematics::angles::measured;
 use crate::kinematics::{Chains, ConstraintSolver, Frames};
-use crate::model::Model;
+use crate::model::{CoordinateIndex, Model};
 use crate::muscle::{EquilibriumError, State, Unit};
 use crate::path::MusclePaths;
 use family::{End, Trace};
@@ -35,6 +35,18 @@ pub enum Activation {
 }
 
 impl Activation {
+    /// The activation a muscle of gain `gain` (N/N) takes: on where it helps, off where it
+    /// hinders, negligible below [`NEGLIGIBLE_GAIN`].
+    pub fn of(gain: f64) -> Self {
+        if gain > NEGLIGIBLE_GAIN {
+            Activation::On
+        } else if gain < -NEGLIGIBLE_GAIN {
+            Activation::Off
+        } else {
+            Activation::Negligible
+        }
+    }
+
     pub fn symbol(self) -> &'static str {
         match self {
             Activation::On => "1",
@@ -137,7 +149,6 @@ impl<'a> Simulator<'a> {
             &m.protocols[protocol],
         )?;
         Ok(Geometry {
-            q: q.to_vec(),
             gains: (0..m.muscles.len())
                 .map(|i| app.gain(paths.moment_arms_of(i)))
                 .collect(),
@@ -160,13 +171,7 @@ impl<'a> Simulator<'a> {
         let mut muscles = Vec::with_capacity(self.model.muscles.len());
         for (i, muscle) in self.model.muscles.iter().enumerate() {
             let gain = geometry.gains[i];
-            let activation = if gain > NEGLIGIBLE_GAIN {
-                Activation::On
-            } else if gain < -NEGLIGIBLE_GAIN {
-                Activation::Off
-            } else {
-                Activation::Negligible
-            };
+            let activation = Activation::of(gain);
             let length = geometry.lengths[i];
             let state = Unit::of(muscle)
                 .equilibrium(length, activation.level())
@@ -192,7 +197,7 @@ impl<'a> Simulator<'a> {
         let mut force = geometry.gravity;
         for (i, muscle) in self.model.muscles.iter().enumerate() {
             let gain = geometry.gains[i];
-            let level = if gain > NEGLIGIBLE_GAIN { 1.0 } else { 0.0 };
+            let level = Activation::of(gain).level();
             force += gain
                 * Unit::of(muscle)
                     .equilibrium(geometry.lengths[i], level)
@@ -250,19 +255,20 @@ impl<'a> Simulator<'a> {
         Err(first_reason.unwrap_or_default())
     }
 
-    pub(crate) fn posture(
+    /// The posture problem of `target`, with its family coordinate chosen afresh or, for a
+    /// traced family, the one it was traced with.
+    fn posture(
         &self,
         target: &Target,
         protocol: usize,
+        family: Option<CoordinateIndex>,
     ) -> Result<Posture<'_>, ExerciseError> {
-        Posture::new(
-            self.model,
-            &self.solver,
-            &self.reference,
-            &self.model.protocols[protocol],
-            target.elevation,
-            target.protraction,
-        )
+        let (m, pr) = (self.model, &self.model.protocols[protocol]);
+        let angles = (target.elevation, target.protraction);
+        match family {
+            None => Posture::new(m, &self.solver, &self.reference, pr, angles.0, angles.1),
+            Some(f) => Posture::with_family(m, &self.solver, &self.reference, pr, angles, f),
+        }
         .map_err(|source| ExerciseError::Posture {
             exercise: target.exercise.clone(),
             source,
@@ -279,7 +285,7 @@ impl<'a> Simulator<'a> {
                     exercise: exercise.into(),
                     protocol: target.protocol.clone(),
                 })?;
-        let posture = self.posture(target, protocol)?;
+        let posture = self.posture(target, protocol, None)?;
         let unreachable = |detail: String| ExerciseError::Posture {
             exercise: exercise.into(),
             source: PostureError::Unreachable {
@@ -300,6 +306,7 @@ impl<'a> Simulator<'a> {
         Ok(Family {
             target: target.clone(),
             protocol,
+            coordinate: posture.family,
             trace,
             geometry,
         })
@@ -317,7 +324,7 @@ impl<'a> Simulator<'a> {
         let target = &family.target;
         let exercise = target.exercise.as_str();
         let protocol = family.protocol;
-        let posture = self.posture(target, protocol)?;
+        let posture = self.posture(target, protocol, Some(family.coordinate))?;
         let trace = &family.trace;
         let force = |q: &[f64]| {
             self.geometry_at(protocol, q)
@@ -420,7 +427,6 @@ impl<'a> Simulator<'a> {
 /// musculotendon length, and gravity's share of the force.
 #[derive(Clone, Debug)]
 pub struct Geometry {
-    pub q: Vec<f64>,
     pub gains: Vec<f64>,
     pub lengths: Vec<f64>,
     pub gravity: f64,
@@ -434,6 +440,8 @@ pub struct Geometry {
 pub struct Family {
     pub target: Target,
     pub protocol: usize,
+    /// The family coordinate the trace was started from (chosen once, reused by `maximum`).
+    pub coordinate: CoordinateIndex,
     pub trace: Trace,
     pub geometry: Vec<Option<Geometry>>,
 }

@@ -72,6 +72,8 @@ fn normals(d: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
 }
 
 impl<'a> Posture<'a> {
+    /// The posture problem, its family coordinate chosen as the one that leaves the
+    /// best-conditioned system at the default pose.
     pub fn new(
         model: &'a Model,
         solver: &'a ConstraintSolver,
@@ -79,6 +81,44 @@ impl<'a> Posture<'a> {
         protocol: &'a Protocol,
         elevation: f64,
         protraction: f64,
+    ) -> Result<Self, PostureError> {
+        Self::build(
+            model,
+            solver,
+            reference,
+            protocol,
+            (elevation, protraction),
+            None,
+        )
+    }
+
+    /// The same problem with the family coordinate given (one chosen by [`Posture::new`]
+    /// before), skipping the choice.
+    pub fn with_family(
+        model: &'a Model,
+        solver: &'a ConstraintSolver,
+        reference: &'a Frames,
+        protocol: &'a Protocol,
+        (elevation, protraction): (f64, f64),
+        family: CoordinateIndex,
+    ) -> Result<Self, PostureError> {
+        Self::build(
+            model,
+            solver,
+            reference,
+            protocol,
+            (elevation, protraction),
+            Some(family),
+        )
+    }
+
+    fn build(
+        model: &'a Model,
+        solver: &'a ConstraintSolver,
+        reference: &'a Frames,
+        protocol: &'a Protocol,
+        (elevation, protraction): (f64, f64),
+        family: Option<CoordinateIndex>,
     ) -> Result<Self, PostureError> {
         let n = model.coordinates.len();
         let mut held: Vec<(CoordinateIndex, f64)> = protocol.fixed.clone();
@@ -122,6 +162,11 @@ impl<'a> Posture<'a> {
                 },
             ),
         };
+        if let Some(f) = family.filter(|f| free.contains(f)) {
+            p.family = f;
+            p.unknowns = free.iter().copied().filter(|&c| c != f).collect();
+            return Ok(p);
+        }
         // The family coordinate: the one whose removal leaves the best-conditioned Jacobian at
         // the default pose (dependent coordinates are always solved).
         let q0 = solver.default_pose.clone();

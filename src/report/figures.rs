@@ -305,7 +305,7 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
     let project = |p: &Vector3<f64>| Vector2::new(right.dot(p), up.dot(p));
     // Everything drawn, to fit the view.
     let mut lines: Vec<(Vec<Vector2<f64>>, &str, f64)> = Vec::new();
-    for (i, m) in model.muscles.iter().enumerate() {
+    for i in 0..model.muscles.len() {
         let pts: Vec<Vector2<f64>> = paths
             .points(model, &frames, i)
             .iter()
@@ -316,7 +316,6 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
         } else {
             PASSIVE
         };
-        let _ = m;
         lines.push((pts, colour, 1.5));
     }
     let mut bones: Vec<Vec<Vector2<f64>>> = Vec::new();
