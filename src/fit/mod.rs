@@ -55,15 +55,6 @@ impl Default for Options {
     }
 }
 
-/// One solver run: where it started (0 = the model's values) and how it ended.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Run {
-    pub cost: f64,
-    pub iterations: usize,
-    pub evaluations: usize,
-    pub converged: bool,
-}
-
 /// Progress, reported after every evaluation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Progress {
@@ -85,8 +76,8 @@ pub struct Fit {
     pub fitted: Simulation,
     /// The best run's outcome.
     pub outcome: Outcome,
-    /// Every run, in order.
-    pub runs: Vec<Run>,
+    /// Every run's outcome, in order.
+    pub runs: Vec<Outcome>,
     pub options: Options,
 }
 
@@ -127,10 +118,10 @@ pub fn fit(
     let mut random = XorShift::new(options.seed);
     // The runs: the model's values, the kicked restarts, and, when the best run stopped on its
     // iteration limit, one more from where it stopped (a polish, unkicked).
-    let mut run = 0;
-    loop {
-        let polish = run >= runs_total;
-        if polish && best.as_ref().is_none_or(|b| b.converged) || run > runs_total {
+    for run in 0..=runs_total {
+        // The run after the last restart is the polish, only when the best stopped unconverged.
+        let polish = run == runs_total;
+        if polish && best.as_ref().is_none_or(|b| b.converged) {
             break;
         }
         let start: Vec<f64> = match &best {
@@ -167,19 +158,13 @@ pub fn fit(
             });
             Some((r, j))
         });
-        runs.push(Run {
-            cost: outcome.cost,
-            iterations: outcome.iterations,
-            evaluations: outcome.evaluations,
-            converged: outcome.converged,
-        });
+        runs.push(outcome.clone());
         if best
             .as_ref()
             .is_none_or(|b| outcome.cost < b.cost || polish)
         {
             best = Some(outcome);
         }
-        run += 1;
     }
     let outcome = best.expect("at least one run");
     set(&mut work, &vars, &outcome.x);
