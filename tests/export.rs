@@ -9,8 +9,7 @@
 mod common;
 
 use common::{python, root, tool};
-use model_tool::export::osim::{MuscleClass, Options, Wrap, contact_hints, export};
-use model_tool::kinematics::Frames;
+use model_tool::export::osim::{MuscleClass, Options, Wrap, export};
 use model_tool::model::Model;
 use model_tool::report::simulation::Simulation;
 use std::path::Path;
@@ -85,9 +84,14 @@ fn the_json_export_validates_against_the_schema_and_reads_back() {
     }
 }
 
-/// One muscle at one pose in OpenSim: length, computeMomentArm per coordinate; None where
-/// OpenSim could not compute the path.
-type Peer = Option<(f64, Vec<f64>)>;
+/// One muscle at one pose in OpenSim: its length; per coordinate computeMomentArm and −dL/dq by
+/// central differences in OpenSim itself. None where OpenSim could not compute the path.
+#[derive(Clone)]
+struct Peer {
+    length: f64,
+    moment_arms: Vec<f64>,
+    differences: Vec<f64>,
+}
 
 fn opensim(
     python: &Path,
@@ -96,27 +100,17 @@ fn opensim(
     poses: &[Vec<f64>],
     scholz: bool,
     tag: &str,
-) -> Vec<Vec<Peer>> {
+) -> Vec<Vec<Option<Peer>>> {
     let dir = scratch(tag);
     let file = dir.join("model.osim");
     std::fs::write(&file, osim).unwrap();
     let csv = common::poses_csv(model, poses);
     std::fs::write(dir.join("poses.csv"), csv).unwrap();
-    let mut hints = String::from("pose,muscle,x,y,z,obstacle\n");
-    if scholz {
-        let mut frames = Frames::new(model);
-        for (k, q) in poses.iter().enumerate() {
-            frames.update(model, q);
-            for (i, m) in model.muscles.iter().enumerate() {
-                for (s, h) in contact_hints(model, &frames, i).iter().enumerate() {
-                    hints.push_str(&format!(
-                        "{k},{},{:?},{:?},{:?},{s}\n",
-                        m.name, h.x, h.y, h.z
-                    ));
-                }
-            }
-        }
-    }
+    let hints = if scholz {
+        common::hints_csv(model, poses)
+    } else {
+        String::from("pose,muscle,x,y,z,obstacle\n")
+    };
     std::fs::write(dir.join("hints.csv"), hints).unwrap();
     let out = Command::new(python)
         .arg(root("tests/opensim/measure.py"))
@@ -139,8 +133,14 @@ fn opensim(
         }
         let pose: usize = f[0].parse().unwrap();
         let muscle = model.muscle_index(f[1]).unwrap();
-        let numbers: Vec<f64> = f[4..4 + n].iter().map(|x| x.parse().unwrap()).collect();
-        result[pose][muscle] = Some((f[2].parse().unwrap(), numbers));
+        let numbers = |range: std::ops::Range<usize>| -> Vec<f64> {
+            f[range].iter().map(|x| x.parse().unwrap()).collect()
+        };
+        result[pose][muscle] = Some(Peer {
+            length: f[2].parse().unwrap(),
+            moment_arms: numbers(4..4 + n),
+            differences: numbers(4 + n..4 + 2 * n),
+        });
     }
     std::fs::remove_dir_all(&dir).unwrap();
     result
@@ -161,13 +161,31 @@ fn poses(model: &Model, exercises: bool) -> Vec<Vec<f64>> {
 struct Worst {
     /// Worst length and moment-arm differences, m, over the paths without obstacles.
     straight: (f64, f64),
-    /// The same over the paths in contact with their obstacle (ours).
-    wrapped: (f64, f64),
+    /// Worst length difference over the paths with an obstacle they do not touch (ours).
+    clear: f64,
+    /// Worst length difference over the paths in contact with their obstacle (ours).
+    wrapped: f64,
     wrapped_compared: usize,
     /// Wrapped paths whose lengths agree to 1e-8 m and to 3.4e-5 m.
     wrapped_within: (usize, usize),
+    /// Over the paths with an obstacle: worst moment-arm difference against OpenSim's
+    /// computeMomentArm where that agrees with OpenSim's own −dL/dq (central differences,
+    /// h = 1e-6) to 1e-6 m, and against that −dL/dq everywhere.
+    obstacle_arms: (f64, f64),
+    /// Paths with an obstacle where computeMomentArm and OpenSim's own −dL/dq differ by over
+    /// 1e-6 m.
+    moment_arm_solver_off: usize,
     /// Paths OpenSim could not compute.
     not_computed: usize,
+    /// Wrapped paths whose cable solve ran away in OpenSim (longer than ten times ours).
+    runaway: usize,
+}
+
+fn largest_gap(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 fn compare(model: &Model, options: Options, poses: &[Vec<f64>], tag: &str) -> Option<Worst> {
@@ -185,43 +203,58 @@ fn compare(model: &Model, options: Options, poses: &[Vec<f64>], tag: &str) -> Op
     for (k, q) in poses.iter().enumerate() {
         let (lengths, ma, paths) = common::evaluate(model, q);
         for (i, m) in model.muscles.iter().enumerate() {
-            let Some((length, arms)) = &theirs[k][i] else {
+            let Some(peer) = &theirs[k][i] else {
                 w.not_computed += 1;
                 continue;
             };
-            let dl = (lengths[i] - length).abs();
-            let dma = ma[i]
-                .iter()
-                .zip(arms)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
-            match &m.path.obstacle {
-                None => {
-                    w.straight.0 = w.straight.0.max(dl);
-                    w.straight.1 = w.straight.1.max(dma);
-                }
-                Some(_) if paths.flags[i].in_contact => {
-                    w.wrapped.0 = w.wrapped.0.max(dl);
-                    w.wrapped_within.0 += usize::from(dl <= 1e-8);
-                    w.wrapped_within.1 += usize::from(dl <= 3.4e-5);
-                    w.wrapped.1 = w.wrapped.1.max(dma);
-                    w.wrapped_compared += 1;
-                }
-                Some(_) => {}
+            let dl = (lengths[i] - peer.length).abs();
+            let dma = largest_gap(&ma[i], &peer.moment_arms);
+            if m.path.obstacle.is_none() {
+                w.straight = (w.straight.0.max(dl), w.straight.1.max(dma));
+                continue;
             }
+            if paths.flags[i].in_contact {
+                if peer.length > 10.0 * lengths[i] {
+                    w.runaway += 1;
+                    continue;
+                }
+                w.wrapped_compared += 1;
+                w.wrapped_within.0 += usize::from(dl <= 1e-8);
+                w.wrapped_within.1 += usize::from(dl <= 3.4e-5);
+                w.wrapped = w.wrapped.max(dl);
+            } else {
+                w.clear = w.clear.max(dl);
+            }
+            if largest_gap(&peer.moment_arms, &peer.differences) <= 1e-6 {
+                w.obstacle_arms.0 = w.obstacle_arms.0.max(dma);
+            } else {
+                w.moment_arm_solver_off += 1;
+            }
+            let against_differences = largest_gap(&ma[i], &peer.differences);
+            w.obstacle_arms.1 = w.obstacle_arms.1.max(against_differences);
         }
     }
     eprintln!("{tag}: {w:?}");
     Some(w)
 }
 
-/// Every export loads and initialises in OpenSim 4.6 and computes every path without an
-/// obstacle; those match ours to 1e-9 m (lengths and moment arms), and the example model's
-/// cylinder path matches to 1e-8 m with Scholz paths and within 3.4e-5 m (the largest
-/// WrapCylinder error against the exact helix measured, reference/opensim/NOTES.md §1) with
-/// classic wrap objects. The default model's wrapped paths are compared and reported (the
-/// counts are in docs/export.md): OpenSim's Scholz cables find other local geodesics or fail at
-/// some of them, and classic wrap objects wrap some the other way.
+/// Every export loads and initialises in OpenSim 4.6; the paths without obstacles match ours to
+/// 1e-9 m (lengths and moment arms), and so do the lengths of paths that clear their obstacle.
+///
+/// Scholz exports (exact geodesics): every wrapped path of both models whose cable solve
+/// converges matches ours to 1e-8 m; in the default model OpenSim's cable runs away (to 20 km)
+/// at 2 of the 127 wrapped paths of the 13 poses (rmjt3 at pro_front, ltdi at ret_back), which
+/// is not a geodesic of anything and is counted, not compared. Moment arms of the paths with
+/// obstacles match OpenSim's own −dL/dq (its central differences, h = 1e-6, whose noise is the
+/// cable's ~1e-12 m length tolerance over h) to 1e-6 m, and its computeMomentArm to 1e-6 m
+/// wherever that agrees with its own −dL/dq (it does not at 12 wrapped and some clear paths
+/// of the default model, by up to 0.27 m: an OpenSim limitation with Scholz paths).
+///
+/// Classic exports: the example's cylinder within 3.4e-5 m (the largest WrapCylinder error
+/// against the exact helix measured, reference/opensim/NOTES.md §1). The default model's
+/// wrapped paths are counted and reported (docs/export.md): WrapCylinder wraps some the other
+/// way or flips between two solutions within 1e-6 rad, and wraps a double cylinder one
+/// cylinder at a time.
 #[test]
 fn osim_exports_load_in_opensim_and_match_our_paths() {
     let girdle = common::model_file("models/shoulder_girdle.xml");
@@ -238,14 +271,30 @@ fn osim_exports_load_in_opensim_and_match_our_paths() {
             let a = compare(&arm, options, &arm_poses, &format!("arm-{tag}")).unwrap();
             for w in [&g, &a] {
                 assert!(w.straight.0 <= 1e-9 && w.straight.1 <= 1e-9, "{tag}: {w:?}");
+                assert!(w.clear <= 1e-9, "{tag}: {w:?}");
+                assert_eq!(w.not_computed, 0, "{tag}: {w:?}");
             }
-            assert_eq!(a.not_computed, 0, "{tag}");
             assert_eq!(
                 a.wrapped_compared, 1,
                 "{tag}: the example's path wraps at its default pose"
             );
-            let limit = if wrap == Wrap::Scholz { 1e-8 } else { 3.4e-5 };
-            assert!(a.wrapped.0 <= limit, "{tag}: {a:?}");
+            if wrap == Wrap::Scholz {
+                for w in [&g, &a] {
+                    assert_eq!(w.wrapped_within.0, w.wrapped_compared, "{tag}: {w:?}");
+                    assert!(w.wrapped <= 1e-8, "{tag}: {w:?}");
+                    assert!(
+                        w.obstacle_arms.0 <= 1e-6 && w.obstacle_arms.1 <= 1e-6,
+                        "{tag}: {w:?}"
+                    );
+                }
+                assert_eq!(g.wrapped_compared + g.runaway, 127, "{tag}: {g:?}");
+                assert!(g.runaway <= 2, "{tag}: {g:?}");
+                assert_eq!(a.runaway, 0, "{tag}: {a:?}");
+            } else {
+                assert!(a.wrapped <= 3.4e-5, "{tag}: {a:?}");
+                // A guard on what docs/export.md reports: 92 of the 127 within 3.4e-5 m.
+                assert!(g.wrapped_within.1 >= 92, "{tag}: {g:?}");
+            }
         }
     }
 }

@@ -10,8 +10,7 @@
 mod common;
 
 use common::{Rng, evaluate, model, python};
-use model_tool::export::osim::{contact_hint, to_osim};
-use model_tool::kinematics::Frames;
+use model_tool::export::osim::to_osim;
 use model_tool::model::Model;
 use std::path::PathBuf;
 use std::process::Command;
@@ -40,17 +39,8 @@ fn opensim(
     let csv = common::poses_csv(model, poses);
     let poses_file = dir.join("poses.csv");
     std::fs::write(&poses_file, csv).unwrap();
-    // Per pose, start OpenSim's cable where ours touches (or, out of contact, nearest the line).
-    let mut hints = String::from("pose,muscle,x,y,z\n");
-    let mut frames = Frames::new(model);
-    for (k, q) in poses.iter().enumerate() {
-        frames.update(model, q);
-        for (i, m) in model.muscles.iter().enumerate() {
-            if let Some(h) = contact_hint(model, &frames, i) {
-                hints.push_str(&format!("{k},{},{:?},{:?},{:?}\n", m.name, h.x, h.y, h.z));
-            }
-        }
-    }
+    // Per pose, start OpenSim's cable where ours touches (lifted off where ours does not).
+    let hints = common::hints_csv(model, poses);
     let hints_file = dir.join("hints.csv");
     std::fs::write(&hints_file, hints).unwrap();
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/opensim/measure.py");

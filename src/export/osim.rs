@@ -341,7 +341,7 @@ fn warnings(model: &Model, options: &Options) -> Vec<String> {
             let sensed = with(&|o| !matches!(o, Obstacle::Sphere { .. }));
             if !sensed.is_empty() {
                 w.push(format!(
-                    "the cylinders of {}: a Scholz cable takes no wrap sense; it starts from our path's side at the default pose (its contact hint) and may settle on another geodesic elsewhere",
+                    "the cylinders of {}: a Scholz cable takes no wrap sense; it starts from our path at the default pose (its contact hint; lifted off the surfaces our path clears there) and may settle on another geodesic elsewhere",
                     sensed.join(", ")
                 ));
             }
@@ -570,7 +570,7 @@ fn forces(
                             v3(&Vector3::from(xyz_angles(&surface.frame.orientation))),
                             format_number(surface.radius)
                         );
-                        let hint = surface_hint(model, frames, mi, surface);
+                        let hint = scholz_hint(model, frames, mi, surface);
                         let _ = writeln!(
                             o,
                             "          <Scholz2015GeometryPathObstacle name=\"obstacle_{s}\"><socket_contact_geometry>/contactgeometryset/{}</socket_contact_geometry><contact_hint>{}</contact_hint></Scholz2015GeometryPathObstacle>",
@@ -646,55 +646,68 @@ fn esc_comment(s: &str) -> String {
     s.replace("--", "- -")
 }
 
-/// Where on its obstacle a muscle's path touches at `frames` (the middle of its arc), in the
-/// obstacle frame; out of contact, the surface point nearest the straight line. `None` for a
-/// muscle without a single cylinder or sphere.
-pub fn contact_hint(model: &Model, frames: &Frames, muscle: usize) -> Option<Vector3<f64>> {
-    match &model.muscles[muscle].path.obstacle {
-        Some((_, o @ (Obstacle::Cylinder(_) | Obstacle::Sphere { .. }))) => {
-            Some(surface_hint(model, frames, muscle, &surfaces(o)[0]))
-        }
-        _ => None,
-    }
-}
-
 /// Per surface of the muscle's obstacle (in the order the export writes them), where its path
-/// touches it at `frames` (see [`surface_hint`]); empty without an obstacle.
-pub fn contact_hints(model: &Model, frames: &Frames, muscle: usize) -> Vec<Vector3<f64>> {
+/// touches it at `frames` (the middle of its points on it), in the surface's frame; `None` for a
+/// surface the path does not touch there. Empty without an obstacle.
+pub fn contact_hints(model: &Model, frames: &Frames, muscle: usize) -> Vec<Option<Vector3<f64>>> {
     match &model.muscles[muscle].path.obstacle {
         Some((_, o)) => surfaces(o)
             .iter()
-            .map(|s| surface_hint(model, frames, muscle, s))
+            .map(|s| contact_point(model, frames, muscle, s))
             .collect(),
         None => Vec::new(),
     }
 }
 
-/// Where the muscle's path touches `surface` at `frames` (the middle of its points on it), in the
-/// surface's frame; out of contact, the surface point nearest the straight line between the
-/// path's ends.
-fn surface_hint(model: &Model, frames: &Frames, muscle: usize, surface: &Surface) -> Vector3<f64> {
+/// The Scholz obstacle's `contact_hint`: where our path touches the surface at the default
+/// pose; NaN where it does not, which makes OpenSim's cable start lifted off that surface and
+/// touch down only where its straight line meets it. (A hint on a surface the path clears kept
+/// the cable wrapped round it: pmjc's humeral cylinder added 2.0–2.6 cm at every posture.)
+fn scholz_hint(model: &Model, frames: &Frames, muscle: usize, surface: &Surface) -> Vector3<f64> {
+    contact_point(model, frames, muscle, surface).unwrap_or_else(|| Vector3::repeat(f64::NAN))
+}
+
+/// The middle of the muscle's path points on `surface` at `frames`, in the surface's frame.
+fn contact_point(
+    model: &Model,
+    frames: &Frames,
+    muscle: usize,
+    surface: &Surface,
+) -> Option<Vector3<f64>> {
     let paths = crate::path::MusclePaths::new(model);
     let o = Placement::new(frames, surface.frame);
-    let local: Vec<Vector3<f64>> = paths
+    let distance = |p: &Vector3<f64>| {
+        if surface.cylinder.is_some() {
+            p.xy().norm()
+        } else {
+            p.norm()
+        }
+    };
+    let on_surface: Vec<Vector3<f64>> = paths
         .points(model, frames, muscle)
         .iter()
         .map(|p| o.to_local(p))
-        .collect();
-    let cylinder = surface.cylinder.is_some();
-    let distance = |p: &Vector3<f64>| if cylinder { p.xy().norm() } else { p.norm() };
-    let on_surface: Vec<&Vector3<f64>> = local
-        .iter()
         .filter(|p| (distance(p) - surface.radius).abs() < 1e-9)
         .collect();
-    if let Some(mid) = on_surface.get(on_surface.len() / 2) {
-        return **mid;
+    on_surface.get(on_surface.len() / 2).copied()
+}
+
+/// The side of `surface` the muscle's path is on at `frames`: where it touches it, else the
+/// surface point nearest the straight line between the path's ends (surface frame).
+fn surface_hint(model: &Model, frames: &Frames, muscle: usize, surface: &Surface) -> Vector3<f64> {
+    if let Some(p) = contact_point(model, frames, muscle, surface) {
+        return p;
     }
-    let (a, b) = (local[0], local[local.len() - 1]);
+    let o = Placement::new(frames, surface.frame);
+    let points = crate::path::MusclePaths::new(model).points(model, frames, muscle);
+    let (a, b) = (
+        o.to_local(&points[0]),
+        o.to_local(&points[points.len() - 1]),
+    );
     let d = b - a;
     let t = (-a.dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
     let mut near = a + t * d;
-    if cylinder {
+    if surface.cylinder.is_some() {
         near.z = 0.0;
     }
     surface.radius * near.try_normalize(0.0).unwrap_or_else(Vector3::x)

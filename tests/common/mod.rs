@@ -165,6 +165,28 @@ pub fn poses_csv(model: &Model, poses: &[Vec<f64>]) -> String {
     csv
 }
 
+/// Scholz contact hints as measure.py reads them, per pose, muscle and obstacle surface: where
+/// our path touches the surface at that pose, NaN where it does not (OpenSim's cable then
+/// starts lifted off it).
+pub fn hints_csv(model: &Model, poses: &[Vec<f64>]) -> String {
+    let mut csv = String::from("pose,muscle,x,y,z,obstacle\n");
+    let mut frames = Frames::new(model);
+    for (k, q) in poses.iter().enumerate() {
+        frames.update(model, q);
+        for (i, m) in model.muscles.iter().enumerate() {
+            let hints = model_tool::export::osim::contact_hints(model, &frames, i);
+            for (s, h) in hints.iter().enumerate() {
+                let h = h.unwrap_or_else(|| nalgebra::Vector3::repeat(f64::NAN));
+                csv.push_str(&format!(
+                    "{k},{},{:?},{:?},{:?},{s}\n",
+                    m.name, h.x, h.y, h.z
+                ));
+            }
+        }
+    }
+    csv
+}
+
 /// The lines that differ between two texts of the same number of lines, as (before, after);
 /// each line must keep its element name, only the text inside changing.
 pub fn changed_elements<'a>(before: &'a str, after: &'a str) -> Vec<(&'a str, &'a str)> {

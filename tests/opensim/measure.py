@@ -103,6 +103,11 @@ def main():
         for muscle, x, y, z, obstacle in hints.get(k, []):
             c = model.updComponent("/forceset/%s/path/obstacle_%d" % (muscle, obstacle))
             osim.Scholz2015GeometryPathObstacle.safeDownCast(c).set_contact_hint(osim.Vec3(x, y, z))
+        # The cable's first solve, from the hint, happens in initSystem at the coordinates'
+        # defaults: make those the pose, or the hint applies at another pose and the pose is
+        # reached by warm-starting from there.
+        for name, value in zip(header, row):
+            coords.get(name).setDefaultValue(float(value))
         try:
             state = model.initSystem()
         except Exception:  # the cable cannot start from the hint
