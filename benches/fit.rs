@@ -40,8 +40,8 @@ fn fit_all_12_first_run_only(bencher: divan::Bencher) {
     bencher.bench_local(|| run(&options));
 }
 
-/// One evaluation of the fit's objective: the maximal forces of the 12 exercises along their
-/// once-traced families (what each of the fit's evaluations repeats).
+/// The maximal forces of the 12 exercises along their once-traced families with exact
+/// equilibria throughout (what `simulate` does after tracing).
 #[divan::bench(sample_count = 20)]
 fn one_evaluation_12_exercises(bencher: divan::Bencher) {
     use model_tool::report::simulation::Simulation;
@@ -52,5 +52,32 @@ fn one_evaluation_12_exercises(bencher: divan::Bencher) {
         Simulation::run_on(&m, divan::black_box(&families), false)
             .unwrap()
             .total_abs_error_pct()
+    });
+}
+
+/// One evaluation of the fit's objective as the fit makes it: the force tables for the
+/// parameters, the 12 maxima scanned with them, and the residuals with their Jacobian.
+#[divan::bench(sample_count = 20)]
+fn one_fit_evaluation_12_exercises(bencher: divan::Bencher) {
+    use model_tool::exercise::{ExerciseResult, ForceTables, Simulator};
+    use model_tool::fit::objective::{residuals, variables};
+    use model_tool::report::simulation::Simulation;
+    let m = common::default_model();
+    let targets = common::garner_shim_targets(&m);
+    let families = Simulation::families(&m, &targets, false).unwrap();
+    let ranges = ForceTables::ranges(&m, &families);
+    let vars = variables(&m);
+    let fitted = vec![true; families.len()];
+    bencher.bench_local(|| {
+        let sim = Simulator::new(&m, false).unwrap();
+        let tables = ForceTables::new(&m, &ranges);
+        let exercises: Vec<ExerciseResult> = families
+            .iter()
+            .map(|f| {
+                sim.maximum_with(divan::black_box(f), tables.as_ref())
+                    .unwrap()
+            })
+            .collect();
+        residuals(&m, &exercises, &fitted, &vars).0.norm()
     });
 }

@@ -32,7 +32,7 @@ fn the_envelope_gradient_equals_central_differences_of_the_maximal_force() {
     for name in ["elev_lo", "pro_mid", "ret_front", "dep_lo", "ret_back"] {
         let target = targets.iter().find(|t| t.exercise == name).unwrap();
         let result = sim.simulate(target).unwrap();
-        let gradient = force_gradient(&m, &result);
+        let gradient = force_gradient(&m, &result.muscles);
         // The three muscles the force depends on most.
         let mut order: Vec<usize> = (0..m.muscles.len()).collect();
         order.sort_by(|&a, &b| {
@@ -74,4 +74,105 @@ fn the_envelope_gradient_equals_central_differences_of_the_maximal_force() {
     }
     assert_eq!(checked, 30);
     eprintln!("worst relative difference {worst:.2e} over {checked} derivatives");
+}
+
+/// The posture's slide along its family (src/exercise/slide.rs): at an interior maximum, how a
+/// muscle's fibre length moves with another muscle's parameter (through the posture alone)
+/// equals the central difference of the fibre length at the re-found maximum.
+#[test]
+fn the_slide_predicts_how_fibre_lengths_move_with_other_muscles_parameters() {
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let targets = targets(&m);
+    let mut checked = 0;
+    for name in ["pro_back", "ret_mid", "ret_front"] {
+        let target = targets.iter().find(|t| t.exercise == name).unwrap();
+        let result = Simulator::new(&m, false).unwrap().simulate(target).unwrap();
+        let slide = result
+            .slide
+            .as_ref()
+            .unwrap_or_else(|| panic!("{name}: an interior, smooth maximum"));
+        // The parameter that moves the posture most, and the fibre length it moves most
+        // (another muscle's).
+        let (p, lom) = (0..m.muscles.len())
+            .flat_map(|i| [(i, true), (i, false)])
+            .max_by(|a, b| {
+                let size = |(i, lom): (usize, bool)| {
+                    let (a, b) = slide.sigma_per_parameter[i];
+                    if lom { a.abs() } else { b.abs() }
+                };
+                size(*a).partial_cmp(&size(*b)).unwrap()
+            })
+            .unwrap();
+        let i = (0..m.muscles.len())
+            .filter(|&i| i != p)
+            .max_by(|&a, &b| {
+                slide.fibre_per_sigma[a]
+                    .abs()
+                    .partial_cmp(&slide.fibre_per_sigma[b].abs())
+                    .unwrap()
+            })
+            .unwrap();
+        let per = if lom {
+            slide.sigma_per_parameter[p].0
+        } else {
+            slide.sigma_per_parameter[p].1
+        };
+        let predicted = slide.fibre_per_sigma[i] * per;
+        let h = 1e-5;
+        let fibre = |delta: f64| {
+            let mut moved = m.clone();
+            let param = if lom {
+                &mut moved.muscles[p].optimal_fiber_length
+            } else {
+                &mut moved.muscles[p].tendon_slack_length
+            };
+            param.value += delta;
+            Simulator::new(&moved, false)
+                .unwrap()
+                .simulate(target)
+                .unwrap()
+                .muscles[i]
+                .state
+                .normalized_fiber_length
+        };
+        let fd = (fibre(h) - fibre(-h)) / (2.0 * h);
+        eprintln!(
+            "{name}: {} through {}: slide {predicted:.5} vs central difference {fd:.5}",
+            m.muscles[i].name, m.muscles[p].name
+        );
+        // Central differences of second differences (STEP 1e-4 along σ): a few per cent.
+        assert!(
+            (predicted - fd).abs() <= 0.03 * fd.abs() && fd.abs() > 1e-3,
+            "{name}: {} through {} {}: slide {predicted} vs central difference {fd}",
+            m.muscles[i].name,
+            m.muscles[p].name,
+            if lom { "Lom" } else { "Lst" }
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 3);
+}
+
+/// The fit scans the families with force tables (src/muscle/table.rs); the maxima it finds are
+/// those of the exact search: the refined posture moves only within the flat top of the peak,
+/// so the exact force there differs by a second-order amount.
+#[test]
+fn the_table_scanned_maximum_is_the_exact_one() {
+    use model_tool::exercise::ForceTables;
+    use model_tool::report::simulation::Simulation;
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let families = Simulation::families(&m, &targets(&m), false).unwrap();
+    let tables = ForceTables::new(&m, &ForceTables::ranges(&m, &families)).unwrap();
+    let sim = Simulator::new(&m, false).unwrap();
+    for f in &families {
+        let exact = sim.maximum(f).unwrap();
+        let scanned = sim.maximum_with(f, Some(&tables)).unwrap();
+        assert!(
+            (exact.force - scanned.force).abs() <= 1e-5 * exact.force.abs(),
+            "{}: {} vs {}",
+            f.target.exercise,
+            exact.force,
+            scanned.force
+        );
+    }
 }

@@ -5,17 +5,23 @@
 mod brent;
 pub mod family;
 pub mod gradient;
+pub mod local;
+mod maximum;
 pub mod posture;
+pub mod slide;
 
 use crate::dynamics::{Apparatus, ApparatusError};
 use crate::format::targets::Target;
-use crate::kinematics::angles::measured;
 use crate::kinematics::{Chains, ConstraintSolver, Frames};
 use crate::model::{CoordinateIndex, Model};
 use crate::muscle::{EquilibriumError, State, Unit};
 use crate::path::MusclePaths;
-use family::{End, Trace};
+use family::Trace;
+use local::Local;
+pub use maximum::ForceTables;
 use posture::{Posture, PostureError};
+use slide::Slide;
+use std::cell::OnceCell;
 
 /// Gains smaller than this (N per N of muscle force) count as no effect: '-' in the thesis's
 /// Table 2, activation 0.
@@ -84,7 +90,27 @@ pub struct ExerciseResult {
     /// (which coordinate's range ends the family there).
     pub family: String,
     pub at_limit: Option<String>,
+    /// The other local maxima of the force along the family within RIVAL_SHARE of the
+    /// maximum: where the fit's objective is not smooth (the maximum can jump to one of them).
+    pub rivals: Vec<Rival>,
+    /// How the posture slides along the family with the muscle parameters (None where the
+    /// maximum is pinned: at a family end or a jump of the force).
+    pub slide: Option<Slide>,
 }
+
+/// A local maximum of the force along a family other than the best one.
+#[derive(Clone, Debug)]
+pub struct Rival {
+    pub force: f64,
+    pub muscles: Vec<MuscleInExercise>,
+    pub slide: Option<Slide>,
+}
+
+/// Local maxima within this share of the maximal force are kept as its rivals.
+pub const RIVAL_SHARE: f64 = 0.02;
+/// Two refined maxima whose postures differ by less than this in every coordinate (rad) are
+/// one peak reached from two traced points.
+const RIVAL_SEPARATION: f64 = 1e-4;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ExerciseError {
@@ -307,6 +333,7 @@ impl<'a> Simulator<'a> {
             target: target.clone(),
             protocol,
             coordinate: posture.family,
+            local: vec![OnceCell::new(); trace.points.len()],
             trace,
             geometry,
         })
@@ -315,111 +342,6 @@ impl<'a> Simulator<'a> {
     /// The posture of maximal force for `target`, and everything at it.
     pub fn simulate(&self, target: &Target) -> Result<ExerciseResult, ExerciseError> {
         self.maximum(&self.family(target)?)
-    }
-
-    /// The posture of maximal force along `family` (traced by this or any model of the same
-    /// geometry: only the muscle parameters may differ), and everything at it.
-    pub fn maximum(&self, family: &Family) -> Result<ExerciseResult, ExerciseError> {
-        let m = self.model;
-        let target = &family.target;
-        let exercise = target.exercise.as_str();
-        let protocol = family.protocol;
-        let posture = self.posture(target, protocol, Some(family.coordinate))?;
-        let trace = &family.trace;
-        let force = |q: &[f64]| {
-            self.geometry_at(protocol, q)
-                .ok()
-                .and_then(|g| self.force_only(&g))
-        };
-        let forces: Vec<Option<f64>> = family
-            .geometry
-            .iter()
-            .map(|g| g.as_ref().and_then(|g| self.force_only(g)))
-            .collect();
-        // Every local maximum of the traced points is refined and the best refined one
-        // taken: refining only the best point made the maximal force jump when two peaks'
-        // points swapped order (docs/fit.md).
-        let last = trace.points.len() - 1;
-        let lower = |k: Option<usize>, f: f64| {
-            k.filter(|&k| k <= last)
-                .and_then(|k| forces[k])
-                .is_none_or(|g| g <= f)
-        };
-        let free = posture.free();
-        let mut best: Option<(Vec<f64>, f64, Option<&End>)> = None;
-        for (k, point) in trace.points.iter().enumerate() {
-            let Some(f) = forces[k] else { continue };
-            if !(lower(k.checked_sub(1), f) && lower(Some(k + 1), f)) {
-                continue;
-            }
-            // Between the neighbours, measured along this point's tangent.
-            let reach = |j: Option<usize>| {
-                j.filter(|&j| j <= last).map_or(0.0, |j| {
-                    free.iter()
-                        .enumerate()
-                        .map(|(i, &c)| point.tangent[i] * (trace.points[j].q[c] - point.q[c]))
-                        .sum::<f64>()
-                })
-            };
-            let (a, b) = (reach(k.checked_sub(1)), reach(Some(k + 1)));
-            let mut candidate = (point.q.clone(), f, 0.0);
-            if let Some((sigma, g, q)) = brent::maximize(
-                |sigma| {
-                    let q = posture.along(point, sigma)?;
-                    Some((force(&q)?, q))
-                },
-                a,
-                b,
-                REFINE_TOLERANCE,
-            ) && g > f
-            {
-                candidate = (q, g, sigma);
-            }
-            // At an end of the family when the end point is the optimum to the tolerance.
-            let end = if k == 0 && (candidate.2 - a).abs() <= 2.0 * REFINE_TOLERANCE {
-                Some(&trace.ends[0])
-            } else if k == last && (candidate.2 - b).abs() <= 2.0 * REFINE_TOLERANCE {
-                Some(&trace.ends[1])
-            } else {
-                None
-            };
-            if best.as_ref().is_none_or(|b| candidate.1 > b.1) {
-                best = Some((candidate.0, candidate.1, end));
-            }
-        }
-        let (q_best, _, end) = best.ok_or_else(|| ExerciseError::Posture {
-            exercise: exercise.into(),
-            source: PostureError::Unreachable {
-                elevation: target.elevation,
-                protraction: target.protraction,
-                detail: "no posture of the family gives a force".into(),
-            },
-        })?;
-        let at_limit = end.map(|end| match end {
-            End::Range(c, bound) => format!(
-                "the posture family ends here: {} at its range bound {bound}",
-                m.coordinates[*c].name
-            ),
-            End::NoPosture(reason) => format!("the posture family ends here: {reason}"),
-            End::Closed => "the posture family closes on itself".into(),
-            End::Length => "the posture family was cut (too long to trace)".into(),
-        });
-        let (force, muscles) = self.force_at(exercise, protocol, &q_best)?;
-        let mut frames = Frames::new(m);
-        frames.update(m, &q_best);
-        let pr = &m.protocols[protocol];
-        Ok(ExerciseResult {
-            exercise: exercise.into(),
-            protocol: pr.name.clone(),
-            target: target.clone(),
-            force,
-            elevation: measured(m, &frames, &self.reference, &pr.elevation),
-            protraction: measured(m, &frames, &self.reference, &pr.protraction),
-            coordinates: q_best,
-            muscles,
-            family: m.coordinates[posture.family].name.clone(),
-            at_limit,
-        })
     }
 }
 
@@ -444,4 +366,7 @@ pub struct Family {
     pub coordinate: CoordinateIndex,
     pub trace: Trace,
     pub geometry: Vec<Option<Geometry>>,
+    /// Per traced point, the geometry between its neighbours as an interpolant: built the
+    /// first time the point is a local maximum of the force, reused by every later search.
+    pub local: Vec<OnceCell<Local>>,
 }

@@ -77,6 +77,8 @@ pub fn minimize(
     };
     let mut cost = 0.5 * r.norm_squared();
     let mut lambda = 1e-3;
+    // The factor damping grows by after a failed step, doubled at each failure in a row.
+    let mut nu = 2.0;
     let mut converged = false;
     let mut iterations = 0;
     // Costs after each accepted step, the newest last (the start first).
@@ -119,15 +121,22 @@ pub fn minimize(
             }
             let trial = clamp(&trial, lo, hi);
             evaluations += 1;
-            match evaluate(trial.as_slice()) {
+            let trial_eval = evaluate(trial.as_slice());
+            // The reduction the linear model predicted for the (projected) step.
+            let predicted = cost - 0.5 * (&r + &j * (&trial - &x)).norm_squared();
+            match trial_eval {
                 Some((tr, tj)) if 0.5 * tr.norm_squared() < cost => {
+                    let rho = (cost - 0.5 * tr.norm_squared()) / predicted.max(f64::MIN_POSITIVE);
                     let new_cost = 0.5 * tr.norm_squared();
                     x = trial;
                     r = tr;
                     j = tj;
                     cost = new_cost;
                     history.push(cost);
-                    lambda = (lambda / 3.0).max(1e-12);
+                    // Nielsen's update: less damping the better the model predicted the step.
+                    lambda =
+                        (lambda * (1.0 / 3.0f64).max(1.0 - (2.0 * rho - 1.0).powi(3))).max(1e-12);
+                    nu = 2.0;
                     accepted = true;
                     if history.len() > settings.window {
                         let before = history[history.len() - 1 - settings.window];
@@ -138,7 +147,10 @@ pub fn minimize(
                     }
                     break;
                 }
-                _ => lambda *= 4.0,
+                _ => {
+                    lambda *= nu;
+                    nu *= 2.0;
+                }
             }
         }
         if !accepted {
@@ -190,7 +202,8 @@ mod tests {
     fn a_bound_active_at_the_minimum_is_held() {
         // With x₁ ≤ 0.5 the minimum is on the bound: x₁ = 0.5, x₂ = x₁² = 0.25 (closed form:
         // for fixed x₁ the best x₂ zeroes the first residual, and the cost 1 − x₁ falls to the
-        // bound).
+        // bound). x₂ is pinned as far as the cost can tell: ½·100·(x₂ − 0.25)² vanishes
+        // against 0.125 in double precision below |x₂ − 0.25| = √(0.125·2⁻⁵³/50) ≈ 1.1e-9.
         let o = minimize(
             &[-1.2, 1.0],
             &[-10.0, -10.0],
@@ -200,7 +213,7 @@ mod tests {
         );
         assert!(o.converged);
         assert_eq!(o.x[0], 0.5);
-        assert!((o.x[1] - 0.25).abs() < 1e-10, "{o:?}");
+        assert!((o.x[1] - 0.25).abs() < 2e-9, "{o:?}");
         assert!((o.cost - 0.125).abs() < 1e-12);
     }
 

@@ -13,7 +13,7 @@ pub mod objective;
 pub mod random;
 pub mod selection;
 
-use crate::exercise::{ExerciseResult, Simulator};
+use crate::exercise::{ExerciseResult, ForceTables, Simulator};
 use crate::format::targets::Target;
 use crate::model::Model;
 use crate::report::simulation::{Simulation, SimulationError};
@@ -22,7 +22,7 @@ use objective::{Kind, Variable, residuals, set, values, variables};
 use random::XorShift;
 
 /// The polish run's iteration budget, in multiples of a run's.
-pub const POLISH_BUDGET: usize = 10;
+pub const POLISH_BUDGET: usize = 40;
 
 /// How to fit.
 #[derive(Clone, Debug, PartialEq)]
@@ -110,6 +110,9 @@ pub fn fit(
     // evaluation re-finds the maxima along them. Every target is simulated in the objective
     // (its penalties watch them all); only the fitted ones have force residuals.
     let families = Simulation::families(model, targets, gravity)?;
+    // The muscles' forces are tabulated over the lengths the families span, afresh for each
+    // evaluation's parameters, to scan the families (docs/fit.md).
+    let ranges = ForceTables::ranges(model, &families);
     let in_fit: Vec<bool> = (0..targets.len()).map(|i| fitted.contains(&i)).collect();
     let mut work = model.clone();
     let runs_total = 1 + options.restarts;
@@ -144,9 +147,10 @@ pub fn fit(
         let outcome = minimize(&start, &lo, &hi, solver, |x| {
             set(&mut work, &vars, x);
             let sim = Simulator::new(&work, gravity).ok()?;
+            let tables = ForceTables::new(&work, &ranges);
             let exercises: Vec<ExerciseResult> = families
                 .iter()
-                .map(|f| sim.maximum(f))
+                .map(|f| sim.maximum_with(f, tables.as_ref()))
                 .collect::<Result<_, _>>()
                 .ok()?;
             let (r, j) = residuals(&work, &exercises, &in_fit, &vars);

@@ -29,8 +29,9 @@
 //! 0.052 against 0.032), so the solver steers by the held-posture derivative and accepts steps
 //! on the true cost.
 
-use crate::exercise::gradient::force_gradient;
-use crate::exercise::{ExerciseResult, NEGLIGIBLE_GAIN};
+use crate::exercise::gradient::{force_gradient, muscle_force_derivatives};
+use crate::exercise::slide::Slide;
+use crate::exercise::{ExerciseResult, MuscleInExercise, NEGLIGIBLE_GAIN};
 use crate::format::targets::Target;
 use crate::model::{Model, Muscle, Parameter};
 use crate::muscle::ForceDerivatives;
@@ -49,10 +50,127 @@ pub const FREE_MEAN_FIBRE: (f64, f64) = (0.65, 1.35);
 /// activation threshold to full weight.
 pub const ACTIVE_RAMP: (f64, f64) = (NEGLIGIBLE_GAIN, 0.05);
 
-/// 0 below the ramp, 1 above, linear between: how much a muscle's short-fibre penalty counts.
-fn active_weight(gain: f64) -> f64 {
-    ((gain - ACTIVE_RAMP.0) / (ACTIVE_RAMP.1 - ACTIVE_RAMP.0)).clamp(0.0, 1.0)
+/// 0 below the ramp, 1 above, linear between: how much a muscle's short-fibre penalty counts,
+/// and its slope in the gain.
+fn active_weight(gain: f64) -> (f64, f64) {
+    let t = (gain - ACTIVE_RAMP.0) / (ACTIVE_RAMP.1 - ACTIVE_RAMP.0);
+    if (0.0..=1.0).contains(&t) {
+        (t, 1.0 / (ACTIVE_RAMP.1 - ACTIVE_RAMP.0))
+    } else {
+        (t.clamp(0.0, 1.0), 0.0)
+    }
 }
+
+/// Weight of an inactive muscle's passive force beyond its band, per share of the active force.
+pub const PASSIVE_PENALTY: f64 = 1.0;
+/// The share of the exercise's active muscle force an inactive muscle's passive force may
+/// reach unpenalised (inside the 5 % goal, as the mean band sits inside its must).
+pub const FREE_PASSIVE_SHARE: f64 = 0.04;
+
+/// A peak's share of the cost: √weight, its derivative per variable, and the posture's slide
+/// per variable (dσ*/dp_c).
+struct Weighted<'a> {
+    root: f64,
+    droot: &'a dyn Fn(usize) -> f64,
+    sigma: &'a dyn Fn(usize) -> f64,
+}
+
+/// Penalty rows, √weight·PASSIVE_PENALTY·(s_i − FREE_PASSIVE_SHARE), for each inactive muscle
+/// whose passive force P_i is a share s_i = P_i/A above the band of the active muscles' force
+/// A = Σ F_j at a peak: antagonists pulling against the exercise (the thesis's optimum leaned
+/// on up to 455 N of them). ds_i/dp = (dP_i/dp − s_i·dA/dp)/A, each force moving with its own
+/// muscle's parameters and with the posture's slide.
+fn passive_rows(
+    model: &Model,
+    variables: &[Variable],
+    at: &[MuscleInExercise],
+    slide: &Option<Slide>,
+    peak: &Weighted,
+    rows: &mut Vec<Row>,
+) {
+    let (root_weight, sigma) = (peak.root, peak.sigma);
+    let on = |m: &MuscleInExercise| m.activation == crate::exercise::Activation::On;
+    let active: f64 = at.iter().filter(|m| on(m)).map(|m| m.state.force).sum();
+    if active <= 0.0 || root_weight == 0.0 {
+        return;
+    }
+    let over: Vec<usize> = (0..at.len())
+        .filter(|&i| !on(&at[i]) && at[i].state.passive_force / active > FREE_PASSIVE_SHARE)
+        .collect();
+    if over.is_empty() {
+        return;
+    }
+    let own = muscle_force_derivatives(model, at);
+    // dF_j/dp_c of muscle j: its own parameters, and the slide.
+    let dforce = |j: usize, c: usize| {
+        let v = &variables[c];
+        let held = if v.muscle == j {
+            match v.kind {
+                Kind::OptimalFiberLength => own[j].optimal_fiber_length,
+                Kind::TendonSlackLength => own[j].tendon_slack_length,
+            }
+        } else {
+            0.0
+        };
+        held + slide
+            .as_ref()
+            .map_or(0.0, |s| s.force_per_sigma[j] * sigma(c))
+    };
+    let dactive: Vec<f64> = (0..variables.len())
+        .map(|c| {
+            (0..at.len())
+                .filter(|&j| on(&at[j]))
+                .map(|j| dforce(j, c))
+                .sum()
+        })
+        .collect();
+    let scale = root_weight * PASSIVE_PENALTY;
+    for i in over {
+        let share = at[i].state.passive_force / active;
+        let excess = share - FREE_PASSIVE_SHARE;
+        let row = (0..variables.len())
+            .map(|c| {
+                scale * (dforce(i, c) - share * dactive[c]) / active
+                    + PASSIVE_PENALTY * excess * (peak.droot)(c)
+            })
+            .collect();
+        rows.push((scale * excess, row));
+    }
+}
+
+/// The soft maximum's temperature as a share of the target force.
+pub const SOFT_SHARE: f64 = 1e-3;
+
+/// τ·ln Σ exp(F_k/τ) over the maximum and its rivals, and each one's weight in its derivative
+/// (the softmax, the maximum's first). Where two local maxima of the force along the family
+/// are close, the maximal force has a kink in the parameters (it follows whichever is higher),
+/// and a least-squares step that lowers one lets the other take over: the fit stalled there.
+/// The soft maximum is smooth and lies within τ·ln(1 + rivals) above the maximum, τ a
+/// thousandth of the target.
+fn soft_maximum(result: &ExerciseResult, tau: f64) -> (f64, Vec<f64>) {
+    let mut weights: Vec<f64> = std::iter::once(1.0)
+        .chain(
+            result
+                .rivals
+                .iter()
+                .map(|rival| ((rival.force - result.force) / tau).exp()),
+        )
+        .collect();
+    let total: f64 = weights.iter().sum();
+    weights.iter_mut().for_each(|w| *w /= total);
+    (result.force + tau * total.ln(), weights)
+}
+
+/// One local maximum as the objective sees it: the muscles there, the force's derivatives,
+/// and how the posture slides.
+type Peak<'a> = (
+    &'a [MuscleInExercise],
+    Vec<ForceDerivatives>,
+    &'a Option<crate::exercise::slide::Slide>,
+);
+
+/// A residual row: its value and its derivative per variable.
+type Row = (f64, Vec<f64>);
 
 /// Which parameter a variable is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -135,6 +253,14 @@ pub fn set(model: &mut Model, variables: &[Variable], x: &[f64]) {
 /// the exercises marked in `fitted` have a force residual (a zero row otherwise); the
 /// fibre-length penalties watch every exercise, since the fitted model is meant for all of
 /// them.
+///
+/// Each exercise's maximum and its rivals (the other near-maximal local maxima along its
+/// family) enter with their soft-maximum weights: the force as their soft maximum, each
+/// penalty row of each peak scaled by √weight (its share of the cost is the weight), the mean
+/// fibre length as the weighted mean over the peaks. Penalties at the best posture alone
+/// jumped when the best posture jumped to a rival, and the fit stalled on that jump: a step
+/// that lowered the forces woke a penalty row at the other peak (seen as the cost alternating
+/// between 1.886e-2 and 2.030e-2 for 60 iterations).
 pub fn residuals(
     model: &Model,
     exercises: &[ExerciseResult],
@@ -143,69 +269,142 @@ pub fn residuals(
 ) -> (DVector<f64>, DMatrix<f64>) {
     let muscles = model.muscles.len();
     let n = exercises.len();
-    let rows = n * (1 + muscles) + muscles;
-    let mut r = DVector::zeros(rows);
-    let mut j = DMatrix::zeros(rows, variables.len());
     // Per muscle: the mean normalised fibre length and its derivative per variable.
     let mut mean = vec![0.0; muscles];
     let mut mean_derivative = DMatrix::<f64>::zeros(muscles, variables.len());
     let share = 1.0 / n.max(1) as f64;
+    let mut force_rows: Vec<Row> = Vec::with_capacity(n);
+    let mut penalty_rows: Vec<Row> = Vec::new();
     for (k, result) in exercises.iter().enumerate() {
         let target: &Target = &result.target;
-        let w = target.weight.sqrt() / target.force;
-        let gradient = force_gradient(model, result);
+        let (force, weights) = soft_maximum(result, SOFT_SHARE * target.force.abs());
+        let peaks: Vec<Peak> = std::iter::once((result.muscles.as_slice(), &result.slide))
+            .chain(
+                result
+                    .rivals
+                    .iter()
+                    .map(|rival| (rival.muscles.as_slice(), &rival.slide)),
+            )
+            .map(|(m, slide)| (m, force_gradient(model, m), slide))
+            .collect();
+        // dF_k/dp_c per peak and variable, and the soft maximum's: Σ_k w_k dF_k/dp_c.
+        let dforce: Vec<Vec<f64>> = peaks
+            .iter()
+            .map(|(_, g, _)| {
+                variables
+                    .iter()
+                    .map(|v| v.kind.derivatives(&g[v.muscle]).0)
+                    .collect()
+            })
+            .collect();
+        let dsoft: Vec<f64> = (0..variables.len())
+            .map(|c| weights.iter().zip(&dforce).map(|(w, d)| w * d[c]).sum())
+            .collect();
+        let mut row = vec![0.0; variables.len()];
+        let mut residual = 0.0;
         if fitted[k] {
-            r[k] = w * (result.force - target.force);
-            for (c, v) in variables.iter().enumerate() {
-                j[(k, c)] = w * v.kind.derivatives(&gradient[v.muscle]).0;
+            let w = target.weight.sqrt() / target.force;
+            residual = w * (force - target.force);
+            for (c, d) in dsoft.iter().enumerate() {
+                row[c] = w * d;
             }
         }
-        // dl̃_i/dp_c at the held posture: the muscle's own parameters only.
-        let fibre = |i: usize, c: usize| {
-            let v = &variables[c];
-            if v.muscle == i {
-                v.kind.derivatives(&gradient[i]).1
-            } else {
-                0.0
-            }
-        };
-        for (i, at) in result.muscles.iter().enumerate() {
-            let l = at.state.normalized_fiber_length;
-            mean[i] += share * l;
-            for c in 0..variables.len() {
-                mean_derivative[(i, c)] += share * fibre(i, c);
-            }
-            // Long, any muscle's passive force would be unrealistic. Short, only an active
-            // one matters (an inactive one is slack and carries nothing); its weight ramps in
-            // with the gain so that a gain crossing the activation threshold does not make
-            // the cost jump.
-            let (excess, weight) = if l > FREE_FIBRE.1 {
-                (l - FREE_FIBRE.1, PENALTY)
-            } else if l < FREE_FIBRE.0 {
-                (l - FREE_FIBRE.0, PENALTY * active_weight(at.gain))
-            } else {
-                (0.0, 0.0)
+        force_rows.push((residual, row));
+        let tau = SOFT_SHARE * target.force.abs();
+        for (peak_index, (weight, (at, gradient, slide))) in weights.iter().zip(&peaks).enumerate()
+        {
+            // The weight's derivative: dw_k/dp = w_k (dF_k/dp − dS/dp)/τ.
+            let dweight = |c: usize| weight * (dforce[peak_index][c] - dsoft[c]) / tau;
+            // dl̃_i/dp_c: at the held posture, the muscle's own parameters only; with the
+            // posture's slide along its family, every parameter.
+            let sigma = |c: usize| {
+                let v = &variables[c];
+                slide.as_ref().map_or(0.0, |s| {
+                    let (lom, lst) = s.sigma_per_parameter[v.muscle];
+                    match v.kind {
+                        Kind::OptimalFiberLength => lom,
+                        Kind::TendonSlackLength => lst,
+                    }
+                })
             };
-            if excess == 0.0 || weight == 0.0 {
-                continue;
+            let fibre = |i: usize, c: usize| {
+                let v = &variables[c];
+                let held = if v.muscle == i {
+                    v.kind.derivatives(&gradient[i]).1
+                } else {
+                    0.0
+                };
+                held + slide
+                    .as_ref()
+                    .map_or(0.0, |s| s.fibre_per_sigma[i] * sigma(c))
+            };
+            // The gain moves only with the posture.
+            let gain = |i: usize, c: usize| {
+                slide
+                    .as_ref()
+                    .map_or(0.0, |s| s.gain_per_sigma[i] * sigma(c))
+            };
+            for (i, at) in at.iter().enumerate() {
+                let l = at.state.normalized_fiber_length;
+                mean[i] += share * weight * l;
+                for c in 0..variables.len() {
+                    mean_derivative[(i, c)] += share * (weight * fibre(i, c) + l * dweight(c));
+                }
+                // Long, any muscle's passive force would be unrealistic. Short, only an
+                // active one matters (an inactive one is slack and carries nothing); its
+                // weight ramps in with the gain so that a gain crossing the activation
+                // threshold does not make the cost jump.
+                // (excess, its weight, the weight's slope in the gain)
+                let (excess, penalty, slope) = if l > FREE_FIBRE.1 {
+                    (l - FREE_FIBRE.1, PENALTY, 0.0)
+                } else if l < FREE_FIBRE.0 {
+                    let (weight, slope) = active_weight(at.gain);
+                    (l - FREE_FIBRE.0, PENALTY * weight, PENALTY * slope)
+                } else {
+                    (0.0, 0.0, 0.0)
+                };
+                let scale = penalty * weight.sqrt();
+                if excess == 0.0 || (scale == 0.0 && slope == 0.0) {
+                    continue;
+                }
+                // d(√w·penalty·excess)/dp = √w·penalty·dexcess/dp + penalty·excess·dw/dp/(2√w).
+                let row = (0..variables.len())
+                    .map(|c| {
+                        scale * fibre(i, c)
+                            + weight.sqrt() * excess * slope * gain(i, c)
+                            + penalty * excess * dweight(c) / (2.0 * weight.sqrt())
+                    })
+                    .collect();
+                penalty_rows.push((scale * excess, row));
             }
-            let row = n + k * muscles + i;
-            r[row] = weight * excess;
-            for c in 0..variables.len() {
-                j[(row, c)] = weight * fibre(i, c);
-            }
+            let droot = |c: usize| dweight(c) / (2.0 * weight.sqrt());
+            let peak = Weighted {
+                root: weight.sqrt(),
+                droot: &droot,
+                sigma: &sigma,
+            };
+            passive_rows(model, variables, at, slide, &peak, &mut penalty_rows);
         }
     }
+    let mut mean_rows: Vec<Row> = Vec::with_capacity(muscles);
     for (i, &l) in mean.iter().enumerate() {
         let excess = l - l.clamp(FREE_MEAN_FIBRE.0, FREE_MEAN_FIBRE.1);
-        if excess == 0.0 {
-            continue;
-        }
-        let row = n * (1 + muscles) + i;
-        r[row] = MEAN_PENALTY * excess;
-        for c in 0..variables.len() {
-            j[(row, c)] = MEAN_PENALTY * mean_derivative[(i, c)];
-        }
+        let row = if excess == 0.0 {
+            vec![0.0; variables.len()]
+        } else {
+            (0..variables.len())
+                .map(|c| MEAN_PENALTY * mean_derivative[(i, c)])
+                .collect()
+        };
+        mean_rows.push((MEAN_PENALTY * excess, row));
     }
+    // Force rows first, then the penalty rows that are active, then the mean rows.
+    let all: Vec<Row> = force_rows
+        .into_iter()
+        .chain(penalty_rows)
+        .chain(mean_rows)
+        .collect();
+    let r = DVector::from_iterator(all.len(), all.iter().map(|(r, _)| *r));
+    let j = DMatrix::from_fn(all.len(), variables.len(), |row, c| all[row].1[c]);
     (r, j)
 }

@@ -3,6 +3,7 @@
 pub mod curves;
 pub mod equilibrium;
 pub mod sensitivity;
+pub mod table;
 
 pub use curves::Curves;
 pub use equilibrium::{EquilibriumError, State, Unit};

@@ -74,6 +74,30 @@ impl Unit {
     }
 }
 
+impl Unit {
+    /// dF/dL_mt of the tendon force of `state` (the equilibrium at `mtl`, `activation`), N/m:
+    /// with R = f_T(ε) − fibre(l̃) = 0 and ε = (L_mt − Lom·P(l̃))/Lst − 1,
+    /// dl̃/dL_mt = −(f_T′/Lst)/(∂R/∂l̃) and dF/dL_mt = Fom·f_T′·(1 − Lom·P′·dl̃/dL_mt)/Lst.
+    pub fn force_per_length(&self, mtl: f64, activation: f64, state: &State) -> f64 {
+        if state.slack {
+            return 0.0;
+        }
+        let lom = self.optimal_fiber_length;
+        let lst = self.tendon_slack_length;
+        let fom = self.max_isometric_force;
+        let l = state.normalized_fiber_length;
+        let (_, d) = self.evaluate(mtl, l, activation);
+        if self.rigid_tendon {
+            // l̃ = √((L_mt − Lst)² + h²)/Lom.
+            let dl = (mtl - lst) / (lom * lom * l);
+            return fom * d.dfibre * dl;
+        }
+        let (_, dft) = d.tendon;
+        let dl = -(dft / lst) / d.slope;
+        fom * dft * (1.0 - d.dprojection * dl) / lst
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -187,5 +211,35 @@ mod tests {
             ),
             (0.0, 0.0)
         );
+    }
+
+    #[test]
+    fn force_per_length_equals_central_differences() {
+        let mut checked = 0;
+        for set in [CurveSet::Thesis, CurveSet::Thelen2003] {
+            for pen in [0.0, 0.3] {
+                for rigid in [false, true] {
+                    let u = unit(set, pen, rigid, true, 0.12, 0.10);
+                    for mtl in [0.1765, 0.1912, 0.2113, 0.2341, 0.2587] {
+                        for a in [0.0, 1.0] {
+                            let state = u.equilibrium(mtl, a).unwrap();
+                            if state.force < 1.0 {
+                                continue;
+                            }
+                            let h = 1e-7;
+                            let f = |x: f64| u.equilibrium(x, a).unwrap().force;
+                            let fd = (f(mtl + h) - f(mtl - h)) / (2.0 * h);
+                            let d = u.force_per_length(mtl, a, &state);
+                            assert!(
+                                (d - fd).abs() <= 1e-5 * fd.abs().max(1.0),
+                                "{set:?} {pen} {rigid} {mtl} {a}: {d} vs {fd}"
+                            );
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(checked > 40, "{checked}");
     }
 }
