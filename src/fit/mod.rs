@@ -139,7 +139,7 @@ pub fn fit(
         };
         let best_cost = best.as_ref().map_or(f64::INFINITY, |b| b.cost);
         let mut run_best = f64::INFINITY;
-        // The polish has ten times the budget of a run: it is the one that must converge.
+        // The polish has POLISH_BUDGET times the budget of a run: it is the one that must converge.
         let mut solver = options.solver;
         if polish {
             solver.max_iterations *= POLISH_BUDGET;
