@@ -72,9 +72,7 @@ impl Unit {
             fiber_per_tendon_slack_length: dl(de_dlst),
         }
     }
-}
 
-impl Unit {
     /// dF/dL_mt of the tendon force of `state` (the equilibrium at `mtl`, `activation`), N/m:
     /// with R = f_T(ε) − fibre(l̃) = 0 and ε = (L_mt − Lom·P(l̃))/Lst − 1,
     /// dl̃/dL_mt = −(f_T′/Lst)/(∂R/∂l̃) and dF/dL_mt = Fom·f_T′·(1 − Lom·P′·dl̃/dL_mt)/Lst.
