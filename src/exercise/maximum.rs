@@ -67,8 +67,8 @@ impl ForceTables {
 }
 
 /// A refined local maximum: the traced point it was refined from, where on that point's
-/// stretch [a, b] (σ; `ends` are the stretch's ends toward the previous and next point), its
-/// (scan) force, and the family end it sits at.
+/// stretch (σ, and the stretch [a, b] in order), its force as scanned, and the family end it
+/// sits at.
 struct Candidate<'a> {
     point: usize,
     sigma: f64,
