@@ -8,11 +8,11 @@
 //!   the active part of the force–length curve; an inactive muscle short of the band is slack
 //!   and carries nothing; the ramp from gain 0.01 to 0.05 keeps the cost continuous where a gain
 //!   crosses the activation threshold);
-//! - for each muscle, MEAN_PENALTY·(l̄ − clamp(l̄, 0.65, 1.35)) on its mean normalised fibre
-//!   length over the exercises (the thesis's Table 10 ratio), so that no muscle works on
-//!   average far from its optimal length (the band sits 0.05 inside the 0.6–1.4 the thesis
-//!   reports its optimum within, because a soft penalty lets the mean overshoot its band a
-//!   little).
+//! - for each muscle and each side of the band 0.65–1.35, MEAN_PENALTY·h(e) on its mean
+//!   normalised fibre length over the exercises (the thesis's Table 10 ratio), e the outward
+//!   excess and h a hinge rounded over 0.01, so that no muscle works on average far from its
+//!   optimal length (the band sits 0.05 inside the 0.6–1.4 the thesis reports its optimum
+//!   within, because a soft penalty lets the mean overshoot its band a little).
 //!
 //! The penalties watch every exercise, not only the fitted ones: they are about the fitted
 //! model being plausible wherever it is used (fitting elevation and depression alone let the
@@ -45,6 +45,17 @@ pub const FREE_FIBRE: (f64, f64) = (0.5, 1.5);
 pub const MEAN_PENALTY: f64 = 10.0;
 /// The band of mean normalised fibre lengths the penalty leaves free.
 pub const FREE_MEAN_FIBRE: (f64, f64) = (0.65, 1.35);
+/// The width (in l̄) over which the mean penalty's hinge is rounded.
+pub const MEAN_SMOOTHING: f64 = 0.01;
+
+/// ½(e + √(e² + ε²)) and its slope: max(0, e) rounded over ±ε (ε/2 at e = 0, ε²/4|e| far
+/// inside). Several muscles' means sit on their band's edge at the optimum; with the exact
+/// hinge the solver's steps crossed and re-crossed it (the row vanishing on one side), and the
+/// fit crawled for thousands of iterations; rounded, every seed tried converges in 500–800.
+fn smooth_hinge(e: f64, eps: f64) -> (f64, f64) {
+    let root = (e * e + eps * eps).sqrt();
+    (0.5 * (e + root), 0.5 * (1.0 + e / root))
+}
 
 /// Gains (N/N) over which the short-fibre penalty of an active muscle ramps in: from the
 /// activation threshold to full weight.
@@ -62,7 +73,7 @@ fn active_weight(gain: f64) -> (f64, f64) {
 }
 
 /// Weight of an inactive muscle's passive force beyond its band, per share of the active force.
-pub const PASSIVE_PENALTY: f64 = 1.0;
+pub const PASSIVE_PENALTY: f64 = 3.0;
 /// The share of the exercise's active muscle force an inactive muscle's passive force may
 /// reach unpenalised (inside the 5 % goal, as the mean band sits inside its must).
 pub const FREE_PASSIVE_SHARE: f64 = 0.04;
@@ -388,15 +399,14 @@ pub fn residuals(
     }
     let mut mean_rows: Vec<Row> = Vec::with_capacity(muscles);
     for (i, &l) in mean.iter().enumerate() {
-        let excess = l - l.clamp(FREE_MEAN_FIBRE.0, FREE_MEAN_FIBRE.1);
-        let row = if excess == 0.0 {
-            vec![0.0; variables.len()]
-        } else {
-            (0..variables.len())
-                .map(|c| MEAN_PENALTY * mean_derivative[(i, c)])
-                .collect()
-        };
-        mean_rows.push((MEAN_PENALTY * excess, row));
+        // Each side of the band a smooth hinge of the outward excess e (sign: dl̄/de).
+        for (e, sign) in [(FREE_MEAN_FIBRE.0 - l, -1.0), (l - FREE_MEAN_FIBRE.1, 1.0)] {
+            let (h, dh) = smooth_hinge(e, MEAN_SMOOTHING);
+            let row = (0..variables.len())
+                .map(|c| MEAN_PENALTY * dh * sign * mean_derivative[(i, c)])
+                .collect();
+            mean_rows.push((MEAN_PENALTY * h, row));
+        }
     }
     // Force rows first, then the penalty rows that are active, then the mean rows.
     let all: Vec<Row> = force_rows
