@@ -176,3 +176,75 @@ fn the_table_scanned_maximum_is_the_exact_one() {
         );
     }
 }
+
+/// The fit's residual Jacobian (src/fit/objective.rs: the envelope gradient for the force rows,
+/// the held-posture derivatives plus the posture's slide for the penalty rows) equals central
+/// differences of the residuals through the whole search, at the default model's parameters
+/// with all 12 exercises fitted, relative in the Frobenius norm per kind of row (measured
+/// below). Without the slide (tried by disabling it) the penalty and mean rows miss the
+/// posture's part.
+#[test]
+fn the_fit_residuals_jacobian_equals_central_differences() {
+    use model_tool::exercise::{ExerciseResult, ForceTables};
+    use model_tool::fit::objective::{residuals, set, values, variables};
+    use model_tool::report::simulation::Simulation;
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let families = Simulation::families(&m, &targets(&m), false).unwrap();
+    let ranges = ForceTables::ranges(&m, &families);
+    let vars = variables(&m);
+    let fitted = vec![true; families.len()];
+    let mut work = m.clone();
+    let mut evaluate = |x: &[f64]| {
+        set(&mut work, &vars, x);
+        let sim = Simulator::new(&work, false).unwrap();
+        let tables = ForceTables::new(&work, &ranges);
+        let exercises: Vec<ExerciseResult> = families
+            .iter()
+            .map(|f| sim.maximum_with(f, tables.as_ref()).unwrap())
+            .collect();
+        residuals(&work, &exercises, &fitted, &vars)
+    };
+    let x0 = values(&m, &vars);
+    let (r0, j0) = evaluate(&x0);
+    let n = families.len();
+    // Rows: the force rows, the fibre and passive penalty rows, then two mean rows per muscle.
+    let means = r0.len() - 2 * m.muscles.len();
+    let mut sums = [(0.0, 0.0); 3];
+    let mut compared = 0;
+    for c in 0..vars.len() {
+        let h = 1e-4 * (vars[c].max - vars[c].min);
+        let moved = |delta: f64| {
+            let mut x = x0.clone();
+            x[c] += delta;
+            x
+        };
+        let (plus, _) = evaluate(&moved(h));
+        let (minus, _) = evaluate(&moved(-h));
+        // A penalty row appearing or vanishing between the two sides: not comparable.
+        if plus.len() != r0.len() || minus.len() != r0.len() {
+            continue;
+        }
+        compared += 1;
+        for row in 0..r0.len() {
+            let fd = (plus[row] - minus[row]) / (2.0 * h);
+            let e = (fd - j0[(row, c)]).powi(2);
+            let kind = if row < n {
+                0
+            } else if row < means {
+                1
+            } else {
+                2
+            };
+            sums[kind] = (sums[kind].0 + e, sums[kind].1 + fd * fd);
+        }
+    }
+    let [force, penalty, mean] = sums.map(|(e, f)| (e / f).sqrt());
+    eprintln!(
+        "relative Jacobian error over {compared} variables: force rows {force:.2e}, penalty rows {penalty:.2e}, mean rows {mean:.2e}"
+    );
+    assert!(compared >= 30, "{compared}");
+    assert!(force <= 1e-3, "force rows: {force:.2e}");
+    // The slide's σ-derivatives are central differences over ±1e-4 along the family.
+    assert!(penalty <= 2e-2, "penalty rows: {penalty:.2e}");
+    assert!(mean <= 2e-2, "mean rows: {mean:.2e}");
+}
