@@ -150,14 +150,6 @@ impl Local {
         }
     }
 
-    /// Whether `s` lies on an interpolated piece.
-    pub fn contains(&self, s: f64) -> bool {
-        self.pieces
-            .iter()
-            .find(|p| p.lo <= s && s <= p.hi)
-            .is_some_and(|p| p.nodes.is_some())
-    }
-
     /// A geometry of the right shape for [`Local::at`], if any piece is interpolated.
     pub fn buffer(&self) -> Option<Geometry> {
         self.pieces

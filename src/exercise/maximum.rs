@@ -206,18 +206,43 @@ impl Simulator<'_> {
         })
     }
 
-    /// The exercise force at `geometry` from the tables, else from exact equilibria.
+    /// The exercise force alone at `geometry` (what the search compares; the same sum as
+    /// [`Simulator::force_of`], without keeping each muscle's state), each muscle's force from
+    /// its table when `tables` are given, else its exact equilibrium.
     fn scan_force(&self, geometry: &Geometry, tables: Option<&ForceTables>) -> Option<f64> {
-        let Some(tables) = tables else {
-            return self.force_only(geometry);
-        };
         let mut force = geometry.gravity;
-        for (i, table) in tables.0.iter().enumerate() {
+        for (i, muscle) in self.model.muscles.iter().enumerate() {
             let gain = geometry.gains[i];
             let level = Activation::of(gain).level();
-            force += gain * table.force(geometry.lengths[i], level).ok()?;
+            let length = geometry.lengths[i];
+            let muscle_force = match tables {
+                Some(t) => t.0[i].force(length, level).ok()?,
+                None => Unit::of(muscle).equilibrium(length, level).ok()?.force,
+            };
+            force += gain * muscle_force;
         }
         Some(force)
+    }
+
+    /// `f` of the geometry at `sigma` on traced point `point`'s stretch: interpolated into
+    /// `buffer` where the stretch's interpolant covers `sigma`, else at the posture solved
+    /// there.
+    fn on_stretch<T>(
+        &self,
+        family: &Family,
+        posture: &Posture,
+        point: usize,
+        sigma: f64,
+        buffer: &mut Option<Geometry>,
+        f: impl FnOnce(&Geometry) -> Option<T>,
+    ) -> Option<T> {
+        if let (Some(local), Some(g)) = (family.local[point].get(), buffer.as_mut())
+            && local.at(sigma, g)
+        {
+            return f(g);
+        }
+        let q = posture.along(&family.trace.points[point], sigma)?;
+        f(&self.geometry_at(family.protocol, &q).ok()?)
     }
 
     /// Every local maximum of the scanned forces at the traced points, refined.
@@ -267,13 +292,7 @@ impl Simulator<'_> {
             let mut buffer = local.buffer();
             let refined = brent::maximize(
                 |sigma| {
-                    let force = match buffer.as_mut() {
-                        Some(g) if local.contains(sigma) => {
-                            local.at(sigma, g);
-                            scan(g)?
-                        }
-                        _ => scan(&exact(sigma)?)?,
-                    };
+                    let force = self.on_stretch(family, posture, k, sigma, &mut buffer, scan)?;
                     Some((force, ()))
                 },
                 stretch.0,
@@ -312,21 +331,11 @@ impl Simulator<'_> {
         if candidate.end.is_some() || minus < a || plus > b {
             return None;
         }
-        let local = family.local[candidate.point].get();
-        let point = &family.trace.points[candidate.point];
-        let at = |sigma: f64| -> Option<(f64, Vec<MuscleInExercise>)> {
-            let interpolated = local.and_then(|l| {
-                let mut g = l.buffer()?;
-                l.at(sigma, &mut g).then_some(g)
-            });
-            let geometry = match interpolated {
-                Some(g) => g,
-                None => {
-                    let q = posture.along(point, sigma)?;
-                    self.geometry_at(family.protocol, &q).ok()?
-                }
-            };
-            self.force_of(&family.target.exercise, &geometry).ok()
+        let mut buffer = family.local[candidate.point].get().and_then(Local::buffer);
+        let mut at = |sigma: f64| {
+            self.on_stretch(family, posture, candidate.point, sigma, &mut buffer, |g| {
+                self.force_of(&family.target.exercise, g).ok()
+            })
         };
         let (f_minus, m_minus) = at(minus)?;
         let (f_mid, m_mid) = at(candidate.sigma)?;

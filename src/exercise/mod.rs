@@ -217,22 +217,6 @@ impl<'a> Simulator<'a> {
         Ok((force, muscles))
     }
 
-    /// The exercise force alone at `geometry` (what the search compares; the same sum as
-    /// [`Simulator::force_of`], without keeping each muscle's state).
-    fn force_only(&self, geometry: &Geometry) -> Option<f64> {
-        let mut force = geometry.gravity;
-        for (i, muscle) in self.model.muscles.iter().enumerate() {
-            let gain = geometry.gains[i];
-            let level = Activation::of(gain).level();
-            force += gain
-                * Unit::of(muscle)
-                    .equilibrium(geometry.lengths[i], level)
-                    .ok()?
-                    .force;
-        }
-        Some(force)
-    }
-
     /// The exercise force at posture `q` with the activations its gains call for.
     pub fn force_at(
         &self,
@@ -291,14 +275,12 @@ impl<'a> Simulator<'a> {
     ) -> Result<Posture<'_>, ExerciseError> {
         let (m, pr) = (self.model, &self.model.protocols[protocol]);
         let angles = (target.elevation, target.protraction);
-        match family {
-            None => Posture::new(m, &self.solver, &self.reference, pr, angles.0, angles.1),
-            Some(f) => Posture::with_family(m, &self.solver, &self.reference, pr, angles, f),
-        }
-        .map_err(|source| ExerciseError::Posture {
-            exercise: target.exercise.clone(),
-            source,
-        })
+        Posture::with_family(m, &self.solver, &self.reference, pr, angles, family).map_err(
+            |source| ExerciseError::Posture {
+                exercise: target.exercise.clone(),
+                source,
+            },
+        )
     }
 
     /// The traced posture family of `target`, with the geometry at each of its points.

@@ -82,7 +82,7 @@ impl<'a> Posture<'a> {
         elevation: f64,
         protraction: f64,
     ) -> Result<Self, PostureError> {
-        Self::build(
+        Self::with_family(
             model,
             solver,
             reference,
@@ -93,26 +93,8 @@ impl<'a> Posture<'a> {
     }
 
     /// The same problem with the family coordinate given (one chosen by [`Posture::new`]
-    /// before), skipping the choice.
+    /// before, skipping the choice), or chosen as [`Posture::new`] does when `None`.
     pub fn with_family(
-        model: &'a Model,
-        solver: &'a ConstraintSolver,
-        reference: &'a Frames,
-        protocol: &'a Protocol,
-        (elevation, protraction): (f64, f64),
-        family: CoordinateIndex,
-    ) -> Result<Self, PostureError> {
-        Self::build(
-            model,
-            solver,
-            reference,
-            protocol,
-            (elevation, protraction),
-            Some(family),
-        )
-    }
-
-    fn build(
         model: &'a Model,
         solver: &'a ConstraintSolver,
         reference: &'a Frames,

@@ -288,7 +288,8 @@ pub fn residuals(
     let mut penalty_rows: Vec<Row> = Vec::new();
     for (k, result) in exercises.iter().enumerate() {
         let target: &Target = &result.target;
-        let (force, weights) = soft_maximum(result, SOFT_SHARE * target.force.abs());
+        let tau = SOFT_SHARE * target.force.abs();
+        let (force, weights) = soft_maximum(result, tau);
         let peaks: Vec<Peak> = std::iter::once((result.muscles.as_slice(), &result.slide))
             .chain(
                 result
@@ -321,7 +322,6 @@ pub fn residuals(
             }
         }
         force_rows.push((residual, row));
-        let tau = SOFT_SHARE * target.force.abs();
         for (peak_index, (weight, (at, gradient, slide))) in weights.iter().zip(&peaks).enumerate()
         {
             // The weight's derivative: dw_k/dp = w_k (dF_k/dp − dS/dp)/τ.
