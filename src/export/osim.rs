@@ -653,7 +653,7 @@ pub fn contact_hints(model: &Model, frames: &Frames, muscle: usize) -> Vec<Optio
     match &model.muscles[muscle].path.obstacle {
         Some((_, o)) => surfaces(o)
             .iter()
-            .map(|s| contact_point(model, frames, muscle, s))
+            .map(|s| contact_point(&local_points(model, frames, muscle, s), s))
             .collect(),
         None => Vec::new(),
     }
@@ -664,18 +664,12 @@ pub fn contact_hints(model: &Model, frames: &Frames, muscle: usize) -> Vec<Optio
 /// touch down only where its straight line meets it. (A hint on a surface the path clears kept
 /// the cable wrapped round it: pmjc's humeral cylinder added 2.0–2.6 cm at every posture.)
 fn scholz_hint(model: &Model, frames: &Frames, muscle: usize, surface: &Surface) -> Vector3<f64> {
-    contact_point(model, frames, muscle, surface).unwrap_or_else(|| Vector3::repeat(f64::NAN))
+    contact_point(&local_points(model, frames, muscle, surface), surface)
+        .unwrap_or_else(|| Vector3::repeat(f64::NAN))
 }
 
-/// The middle of the muscle's path points on `surface` at `frames`, in the surface's frame.
-fn contact_point(
-    model: &Model,
-    frames: &Frames,
-    muscle: usize,
-    surface: &Surface,
-) -> Option<Vector3<f64>> {
-    let paths = crate::path::MusclePaths::new(model);
-    let o = Placement::new(frames, surface.frame);
+/// The middle of the path `points` (in `surface`'s frame) that lie on `surface`.
+fn contact_point(points: &[Vector3<f64>], surface: &Surface) -> Option<Vector3<f64>> {
     let distance = |p: &Vector3<f64>| {
         if surface.cylinder.is_some() {
             p.xy().norm()
@@ -683,27 +677,36 @@ fn contact_point(
             p.norm()
         }
     };
-    let on_surface: Vec<Vector3<f64>> = paths
+    let on_surface: Vec<&Vector3<f64>> = points
+        .iter()
+        .filter(|p| (distance(p) - surface.radius).abs() < 1e-9)
+        .collect();
+    on_surface.get(on_surface.len() / 2).map(|p| **p)
+}
+
+/// The muscle's path points at `frames` in `surface`'s frame.
+fn local_points(
+    model: &Model,
+    frames: &Frames,
+    muscle: usize,
+    surface: &Surface,
+) -> Vec<Vector3<f64>> {
+    let o = Placement::new(frames, surface.frame);
+    crate::path::MusclePaths::new(model)
         .points(model, frames, muscle)
         .iter()
         .map(|p| o.to_local(p))
-        .filter(|p| (distance(p) - surface.radius).abs() < 1e-9)
-        .collect();
-    on_surface.get(on_surface.len() / 2).copied()
+        .collect()
 }
 
 /// The side of `surface` the muscle's path is on at `frames`: where it touches it, else the
 /// surface point nearest the straight line between the path's ends (surface frame).
 fn surface_hint(model: &Model, frames: &Frames, muscle: usize, surface: &Surface) -> Vector3<f64> {
-    if let Some(p) = contact_point(model, frames, muscle, surface) {
+    let points = local_points(model, frames, muscle, surface);
+    if let Some(p) = contact_point(&points, surface) {
         return p;
     }
-    let o = Placement::new(frames, surface.frame);
-    let points = crate::path::MusclePaths::new(model).points(model, frames, muscle);
-    let (a, b) = (
-        o.to_local(&points[0]),
-        o.to_local(&points[points.len() - 1]),
-    );
+    let (a, b) = (points[0], points[points.len() - 1]);
     let d = b - a;
     let t = (-a.dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
     let mut near = a + t * d;
