@@ -84,68 +84,6 @@ fn the_json_export_validates_against_the_schema_and_reads_back() {
     }
 }
 
-/// One muscle at one pose in OpenSim: its length; per coordinate computeMomentArm and −dL/dq by
-/// central differences in OpenSim itself. None where OpenSim could not compute the path.
-#[derive(Clone)]
-struct Peer {
-    length: f64,
-    moment_arms: Vec<f64>,
-    differences: Vec<f64>,
-}
-
-fn opensim(
-    python: &Path,
-    osim: &str,
-    model: &Model,
-    poses: &[Vec<f64>],
-    scholz: bool,
-    tag: &str,
-) -> Vec<Vec<Option<Peer>>> {
-    let dir = scratch(tag);
-    let file = dir.join("model.osim");
-    std::fs::write(&file, osim).unwrap();
-    let csv = common::poses_csv(model, poses);
-    std::fs::write(dir.join("poses.csv"), csv).unwrap();
-    let hints = if scholz {
-        common::hints_csv(model, poses)
-    } else {
-        String::from("pose,muscle,x,y,z,obstacle\n")
-    };
-    std::fs::write(dir.join("hints.csv"), hints).unwrap();
-    let out = Command::new(python)
-        .arg(root("tests/opensim/measure.py"))
-        .arg(&file)
-        .arg(dir.join("poses.csv"))
-        .arg(dir.join("hints.csv"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "OpenSim failed on {tag}:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let n = model.coordinates.len();
-    let mut result = vec![vec![None; model.muscles.len()]; poses.len()];
-    for line in String::from_utf8(out.stdout).unwrap().lines().skip(1) {
-        let f: Vec<&str> = line.split(',').collect();
-        if f[3] != "ok" {
-            continue;
-        }
-        let pose: usize = f[0].parse().unwrap();
-        let muscle = model.muscle_index(f[1]).unwrap();
-        let numbers = |range: std::ops::Range<usize>| -> Vec<f64> {
-            f[range].iter().map(|x| x.parse().unwrap()).collect()
-        };
-        result[pose][muscle] = Some(Peer {
-            length: f[2].parse().unwrap(),
-            moment_arms: numbers(4..4 + n),
-            differences: numbers(4 + n..4 + 2 * n),
-        });
-    }
-    std::fs::remove_dir_all(&dir).unwrap();
-    result
-}
-
 /// The default pose and, for the default model, the 12 exercise postures.
 fn poses(model: &Model, exercises: bool) -> Vec<Vec<f64>> {
     let solver = model_tool::kinematics::ConstraintSolver::new(model).unwrap();
@@ -191,14 +129,8 @@ fn largest_gap(a: &[f64], b: &[f64]) -> f64 {
 fn compare(model: &Model, options: Options, poses: &[Vec<f64>], tag: &str) -> Option<Worst> {
     let py = python()?;
     let osim = export(model, &options).unwrap();
-    let theirs = opensim(
-        &py,
-        &osim.text,
-        model,
-        poses,
-        options.wrap == Wrap::Scholz,
-        tag,
-    );
+    let scholz = options.wrap == Wrap::Scholz;
+    let theirs = common::opensim_paths(&py, &osim.text, model, poses, scholz, tag);
     let mut w = Worst::default();
     for (k, q) in poses.iter().enumerate() {
         let (lengths, ma, paths) = common::evaluate(model, q);
@@ -225,12 +157,12 @@ fn compare(model: &Model, options: Options, poses: &[Vec<f64>], tag: &str) -> Op
             } else {
                 w.clear = w.clear.max(dl);
             }
-            if largest_gap(&peer.moment_arms, &peer.differences) <= 1e-6 {
+            if largest_gap(&peer.moment_arms, &peer.central_differences) <= 1e-6 {
                 w.obstacle_arms.0 = w.obstacle_arms.0.max(dma);
             } else {
                 w.moment_arm_solver_off += 1;
             }
-            let against_differences = largest_gap(&ma[i], &peer.differences);
+            let against_differences = largest_gap(&ma[i], &peer.central_differences);
             w.obstacle_arms.1 = w.obstacle_arms.1.max(against_differences);
         }
     }
@@ -354,17 +286,20 @@ fn export_params_changes_only_the_mapped_muscles_numbers_and_opensim_reads_them(
         "muscle,osim_muscle\ntrapt1,trap_scap_3\nlvs,lev_scap_1\nrmn,rhomboid_1\npmn,pect_min_1\nltdt,lat_dorsi_1\n",
     )
     .unwrap();
+    let export_params = |out: &Path| {
+        tool(&[
+            "export-params",
+            "models/shoulder_girdle.xml",
+            "--into",
+            "models/sources/das4_v4.osim",
+            "-o",
+            out.to_str().unwrap(),
+            "--map",
+            map.to_str().unwrap(),
+        ])
+    };
     let out = dir.join("das.osim");
-    let r = tool(&[
-        "export-params",
-        "models/shoulder_girdle.xml",
-        "--into",
-        "models/sources/das4_v4.osim",
-        "-o",
-        out.to_str().unwrap(),
-        "--map",
-        map.to_str().unwrap(),
-    ]);
+    let r = export_params(&out);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let stderr = String::from_utf8_lossy(&r.stderr);
     assert!(
@@ -390,16 +325,7 @@ fn export_params_changes_only_the_mapped_muscles_numbers_and_opensim_reads_them(
     // A map naming a muscle we do not have: an error at its line and column, nothing written.
     std::fs::write(&map, "muscle,osim_muscle\ntrapt9,trap_scap_3\n").unwrap();
     let bad = dir.join("bad.osim");
-    let r = tool(&[
-        "export-params",
-        "models/shoulder_girdle.xml",
-        "--into",
-        "models/sources/das4_v4.osim",
-        "-o",
-        bad.to_str().unwrap(),
-        "--map",
-        map.to_str().unwrap(),
-    ]);
+    let r = export_params(&bad);
     assert_eq!(r.status.code(), Some(1));
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(

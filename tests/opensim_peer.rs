@@ -9,71 +9,16 @@
 
 mod common;
 
-use common::{Rng, evaluate, model, python};
+use common::{Peer, Rng, evaluate, model, python};
 use model_tool::export::osim::to_osim;
 use model_tool::model::Model;
-use std::path::PathBuf;
+use std::path::Path;
 use std::process::Command;
 
-/// What OpenSim gives for one muscle at one pose.
-#[derive(Clone, Debug)]
-struct Peer {
-    length: f64,
-    /// `Muscle::computeMomentArm`.
-    moment_arms: Vec<f64>,
-    /// −dL/dq by central differences of OpenSim's own length.
-    central_differences: Vec<f64>,
-}
-
-/// OpenSim's result per pose and muscle.
-fn opensim(
-    python: &PathBuf,
-    model: &Model,
-    poses: &[Vec<f64>],
-    tag: &str,
-) -> Vec<Vec<Option<Peer>>> {
-    let dir = std::env::temp_dir().join(format!("model-tool-peer-{}-{tag}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let osim = dir.join("model.osim");
-    std::fs::write(&osim, to_osim(model).unwrap()).unwrap();
-    let csv = common::poses_csv(model, poses);
-    let poses_file = dir.join("poses.csv");
-    std::fs::write(&poses_file, csv).unwrap();
-    // Per pose, start OpenSim's cable where ours touches (lifted off where ours does not).
-    let hints = common::hints_csv(model, poses);
-    let hints_file = dir.join("hints.csv");
-    std::fs::write(&hints_file, hints).unwrap();
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/opensim/measure.py");
-    let out = Command::new(python)
-        .arg(script)
-        .arg(&osim)
-        .arg(&poses_file)
-        .arg(&hints_file)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "OpenSim failed:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
-    let mut result = vec![vec![None; model.muscles.len()]; poses.len()];
-    for line in text.lines().skip(1) {
-        let f: Vec<&str> = line.split(',').collect();
-        let pose: usize = f[0].parse().unwrap();
-        let muscle = model.muscle_index(f[1]).unwrap();
-        if f[3] == "ok" {
-            let n = model.coordinates.len();
-            let numbers: Vec<f64> = f[4..].iter().map(|x| x.parse::<f64>().unwrap()).collect();
-            result[pose][muscle] = Some(Peer {
-                length: f[2].parse().unwrap(),
-                moment_arms: numbers[..n].to_vec(),
-                central_differences: numbers[n..].to_vec(),
-            });
-        }
-    }
-    std::fs::remove_dir_all(&dir).unwrap();
-    result
+/// OpenSim's result per pose and muscle, the model exported with `to_osim`.
+fn opensim(python: &Path, model: &Model, poses: &[Vec<f64>], tag: &str) -> Vec<Vec<Option<Peer>>> {
+    let osim = to_osim(model).unwrap();
+    common::opensim_paths(python, &osim, model, poses, true, tag)
 }
 
 fn random_poses(model: &Model, n: usize, spread: f64, seed: u64) -> Vec<Vec<f64>> {

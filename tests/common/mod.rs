@@ -204,3 +204,68 @@ pub fn changed_elements<'a>(before: &'a str, after: &'a str) -> Vec<(&'a str, &'
     }
     changed
 }
+
+/// What OpenSim gives for one muscle at one pose (tests/opensim/measure.py).
+#[derive(Clone, Debug)]
+pub struct Peer {
+    pub length: f64,
+    /// `Muscle::computeMomentArm`, per coordinate.
+    pub moment_arms: Vec<f64>,
+    /// −dL/dq by central differences of OpenSim's own length (h = 1e-6), per coordinate.
+    pub central_differences: Vec<f64>,
+}
+
+/// OpenSim's lengths and moment arms of `model`'s muscles at `poses`, with the model given as
+/// `osim` text; Scholz cables started from our paths' contact hints at each pose when
+/// `hints`. None where OpenSim could not compute the path.
+pub fn opensim_paths(
+    python: &std::path::Path,
+    osim: &str,
+    model: &Model,
+    poses: &[Vec<f64>],
+    hints: bool,
+    tag: &str,
+) -> Vec<Vec<Option<Peer>>> {
+    let dir = scratch_dir(&format!("opensim-{tag}"));
+    let file = dir.join("model.osim");
+    std::fs::write(&file, osim).unwrap();
+    std::fs::write(dir.join("poses.csv"), poses_csv(model, poses)).unwrap();
+    let hints = if hints {
+        hints_csv(model, poses)
+    } else {
+        String::from("pose,muscle,x,y,z,obstacle\n")
+    };
+    std::fs::write(dir.join("hints.csv"), hints).unwrap();
+    let out = std::process::Command::new(python)
+        .arg(root("tests/opensim/measure.py"))
+        .arg(&file)
+        .arg(dir.join("poses.csv"))
+        .arg(dir.join("hints.csv"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "OpenSim failed on {tag}:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let n = model.coordinates.len();
+    let mut result = vec![vec![None; model.muscles.len()]; poses.len()];
+    for line in String::from_utf8(out.stdout).unwrap().lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[3] != "ok" {
+            continue;
+        }
+        let pose: usize = f[0].parse().unwrap();
+        let muscle = model.muscle_index(f[1]).unwrap();
+        let numbers = |range: std::ops::Range<usize>| -> Vec<f64> {
+            f[range].iter().map(|x| x.parse().unwrap()).collect()
+        };
+        result[pose][muscle] = Some(Peer {
+            length: f[2].parse().unwrap(),
+            moment_arms: numbers(4..4 + n),
+            central_differences: numbers(4 + n..4 + 2 * n),
+        });
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    result
+}
