@@ -1,13 +1,17 @@
-//! The fit's objective as residuals with their exact Jacobian.
+//! The fit's objective as residuals with their Jacobian.
 //!
 //! Residuals, in this order, over every exercise simulated (the fitted ones and the others):
-//! - √w_e·(F_e − T_e)/T_e for each fitted exercise (zero for the others), where F_e is the
-//!   maximal force at the exercise's own optimal posture (re-found at every evaluation);
-//! - for each exercise and muscle, PENALTY·max(0, l̃ − 1.5) (passive force kept
-//!   realistic), and for an active muscle also PENALTY·ramp(gain)·min(0, l̃ − 0.5) (kept on
-//!   the active part of the force–length curve; an inactive muscle short of the band is slack
-//!   and carries nothing; the ramp from gain 0.01 to 0.05 keeps the cost continuous where a gain
-//!   crosses the activation threshold);
+//! - √w_e·(S_e − T_e)/T_e for each fitted exercise (zero for the others), S_e the soft maximum
+//!   (τ = SOFT_SHARE·T_e) of the maximal force at the exercise's optimal posture and its rivals
+//!   (the other local maxima within 2 %; re-found at every evaluation);
+//! - for each exercise, peak (weighted by √ its softmax weight) and muscle,
+//!   PENALTY·max(0, l̃ − 1.5) (passive force kept realistic), and for an active muscle also
+//!   PENALTY·ramp(gain)·min(0, l̃ − 0.5) (kept on the active part of the force–length curve; an
+//!   inactive muscle short of the band is slack and carries nothing; the ramp from gain 0.01 to
+//!   0.05 keeps the cost continuous where a gain crosses the activation threshold), present
+//!   only while non-zero;
+//! - for each exercise, peak and inactive muscle, PASSIVE_PENALTY·(P_i/A − 0.04) while its
+//!   passive force P_i exceeds 4 % of the active muscles' force A;
 //! - for each muscle and each side of the band 0.65–1.35, MEAN_PENALTY·h(e) on its mean
 //!   normalised fibre length over the exercises (the thesis's Table 10 ratio), e the outward
 //!   excess and h a hinge rounded over 0.01, so that no muscle works on average far from its
@@ -18,18 +22,13 @@
 //! model being plausible wherever it is used (fitting elevation and depression alone let the
 //! protraction postures' passive forces grow to 100 times the measured forces).
 //!
-//! Each is zero inside its band and grows linearly (quadratically in the cost) beyond.
-//!
-//! Derivatives: ∂F_e/∂p by the envelope theorem (src/exercise/gradient.rs), exact. For the
-//! penalty rows the fibre length's derivative is taken at the held posture: at an interior
-//! maximum the posture also slides along its family as the parameters move, which this leaves
-//! out. Tried: a second-difference estimate of that slide (dσ*/dp = −F_σp/F_σσ) was only good
-//! to 2–30 % (the force is once differentiable along the family, its curvature jumping where a
-//! path's obstacle contact changes) and gave higher final costs with the restarts (seed 1:
-//! 0.052 against 0.032), so the solver steers by the held-posture derivative and accepts steps
-//! on the true cost.
+//! Derivatives: ∂F/∂p by the envelope theorem (src/exercise/gradient.rs), exact; the fibre
+//! lengths, gains and muscle forces in the penalty rows move both with the muscle's own
+//! parameters and with the posture's slide along its family (src/exercise/slide.rs); the
+//! softmax weights' own derivatives are included. tests/gradient.rs checks the whole Jacobian
+//! against central differences through the search.
 
-use crate::exercise::gradient::{force_gradient, muscle_force_derivatives};
+use crate::exercise::gradient::muscle_force_derivatives;
 use crate::exercise::slide::Slide;
 use crate::exercise::{ExerciseResult, MuscleInExercise, NEGLIGIBLE_GAIN};
 use crate::format::targets::Target;
@@ -92,9 +91,9 @@ struct Weighted<'a> {
 /// on up to 455 N of them). ds_i/dp = (dP_i/dp − s_i·dA/dp)/A, each force moving with its own
 /// muscle's parameters and with the posture's slide.
 fn passive_rows(
-    model: &Model,
     variables: &[Variable],
     at: &[MuscleInExercise],
+    own: &[ForceDerivatives],
     slide: &Option<Slide>,
     peak: &Weighted,
     rows: &mut Vec<Row>,
@@ -111,7 +110,6 @@ fn passive_rows(
     if over.is_empty() {
         return;
     }
-    let own = muscle_force_derivatives(model, at);
     // dF_j/dp_c of muscle j: its own parameters, and the slide.
     let dforce = |j: usize, c: usize| {
         let v = &variables[c];
@@ -172,8 +170,8 @@ fn soft_maximum(result: &ExerciseResult, tau: f64) -> (f64, Vec<f64>) {
     (result.force + tau * total.ln(), weights)
 }
 
-/// One local maximum as the objective sees it: the muscles there, the force's derivatives,
-/// and how the posture slides.
+/// One local maximum as the objective sees it: the muscles there, each muscle's own force
+/// derivatives (not scaled by its gain), and how the posture slides.
 type Peak<'a> = (
     &'a [MuscleInExercise],
     Vec<ForceDerivatives>,
@@ -297,15 +295,16 @@ pub fn residuals(
                     .iter()
                     .map(|rival| (rival.muscles.as_slice(), &rival.slide)),
             )
-            .map(|(m, slide)| (m, force_gradient(model, m), slide))
+            .map(|(m, slide)| (m, muscle_force_derivatives(model, m), slide))
             .collect();
-        // dF_k/dp_c per peak and variable, and the soft maximum's: Σ_k w_k dF_k/dp_c.
+        // dF_k/dp_c per peak and variable (the exercise force: each muscle's own derivative
+        // times its gain), and the soft maximum's: Σ_k w_k dF_k/dp_c.
         let dforce: Vec<Vec<f64>> = peaks
             .iter()
-            .map(|(_, g, _)| {
+            .map(|(at, own, _)| {
                 variables
                     .iter()
-                    .map(|v| v.kind.derivatives(&g[v.muscle]).0)
+                    .map(|v| at[v.muscle].gain * v.kind.derivatives(&own[v.muscle]).0)
                     .collect()
             })
             .collect();
@@ -322,8 +321,7 @@ pub fn residuals(
             }
         }
         force_rows.push((residual, row));
-        for (peak_index, (weight, (at, gradient, slide))) in weights.iter().zip(&peaks).enumerate()
-        {
+        for (peak_index, (weight, (at, own, slide))) in weights.iter().zip(&peaks).enumerate() {
             // The weight's derivative: dw_k/dp = w_k (dF_k/dp − dS/dp)/τ.
             let dweight = |c: usize| weight * (dforce[peak_index][c] - dsoft[c]) / tau;
             // dl̃_i/dp_c: at the held posture, the muscle's own parameters only; with the
@@ -341,7 +339,7 @@ pub fn residuals(
             let fibre = |i: usize, c: usize| {
                 let v = &variables[c];
                 let held = if v.muscle == i {
-                    v.kind.derivatives(&gradient[i]).1
+                    v.kind.derivatives(&own[i]).1
                 } else {
                     0.0
                 };
@@ -394,7 +392,7 @@ pub fn residuals(
                 droot: &droot,
                 sigma: &sigma,
             };
-            passive_rows(model, variables, at, slide, &peak, &mut penalty_rows);
+            passive_rows(variables, at, own, slide, &peak, &mut penalty_rows);
         }
     }
     let mut mean_rows: Vec<Row> = Vec::with_capacity(muscles);
