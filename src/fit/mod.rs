@@ -22,7 +22,7 @@ use objective::{Kind, Variable, residuals, set, values, variables};
 use random::XorShift;
 
 /// The polish run's iteration budget, in multiples of a run's.
-pub const POLISH_BUDGET: usize = 40;
+pub const POLISH_BUDGET: usize = 10;
 
 /// How to fit.
 #[derive(Clone, Debug, PartialEq)]
