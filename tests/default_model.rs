@@ -225,3 +225,30 @@ fn the_targets_name_the_model_protocols() {
         assert!(r[2].parse::<f64>().unwrap() > 0.0);
     }
 }
+
+#[test]
+fn the_reference_lengths_are_the_thesis_initial_musculotendon_lengths() {
+    // models/reference/ is derived from the thesis extraction's table (copied to tests/data):
+    // its `mtl_initial` column, row for row.
+    let shipped = std::fs::read_to_string(root(
+        "models/reference/white_thesis_musculotendon_lengths.csv",
+    ))
+    .unwrap();
+    let source =
+        std::fs::read_to_string(root("tests/data/thesis/mtl_compliant_tendon.csv")).unwrap();
+    let rows: Vec<&str> = shipped
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .collect();
+    let expected: Vec<String> = source
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            format!("{},{},{}", f[0], f[1], f[2])
+        })
+        .collect();
+    assert_eq!(rows, expected);
+    assert_eq!(rows.len(), 19 * 12);
+}

@@ -44,21 +44,22 @@ fn run(m: &Model, fitted: &[usize]) -> Fit {
     f
 }
 
-/// The mean normalised fibre length of every muscle over the 12 exercises (Table 10).
+/// Muscle `i`'s mean normalised fibre length over a simulation's exercises (Table 10).
+fn mean_fibre(s: &Simulation, i: usize) -> f64 {
+    s.exercises
+        .iter()
+        .map(|e| e.muscles[i].state.normalized_fiber_length)
+        .sum::<f64>()
+        / s.exercises.len() as f64
+}
+
+/// The mean normalised fibre length of every muscle over the 12 exercises of the fit.
 fn mean_fibre_lengths(f: &Fit) -> Vec<(String, f64)> {
     f.model
         .muscles
         .iter()
         .enumerate()
-        .map(|(i, m)| {
-            let s = &f.fitted.exercises;
-            let mean = s
-                .iter()
-                .map(|e| e.muscles[i].state.normalized_fiber_length)
-                .sum::<f64>()
-                / s.len() as f64;
-            (m.name.clone(), mean)
-        })
+        .map(|(i, m)| (m.name.clone(), mean_fibre(&f.fitted, i)))
         .collect()
 }
 
@@ -132,4 +133,117 @@ fn the_elevation_depression_fit_matches_those_six_exercises() {
         assert!((0.6..=1.4).contains(&mean), "{name}: mean l/Lom {mean:.3}");
     }
     snapshot("fit_default_elev_dep", &m, &f);
+}
+
+/// Fibre lengths outside 0.5–1.5 Lom over every muscle and exercise.
+fn fibres_off_the_curve(s: &Simulation) -> usize {
+    s.exercises
+        .iter()
+        .flat_map(|e| &e.muscles)
+        .filter(|m| !(0.5..=1.5).contains(&m.state.normalized_fiber_length))
+        .count()
+}
+
+#[test]
+fn the_rescaled_start_scales_each_muscle_by_its_musculotendon_length_ratio() {
+    use model_tool::diagnostic::{Diagnostics, SourceFile};
+    use model_tool::fit::rescale::Start;
+    use model_tool::format::reference_lengths::read_reference_lengths;
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let t = common::garner_shim_targets(&m);
+    let path = "models/reference/white_thesis_musculotendon_lengths.csv";
+    let source = SourceFile::new(path, std::fs::read_to_string(common::root(path)).unwrap());
+    let muscles: Vec<&str> = m.muscles.iter().map(|m| m.name.as_str()).collect();
+    let exercises: Vec<&str> = t.iter().map(|t| t.exercise.as_str()).collect();
+    let mut diags = Diagnostics::default();
+    let reference = read_reference_lengths(&source, &muscles, &exercises, &mut diags).unwrap();
+    assert!(diags.items.is_empty(), "{:?}", diags.items);
+    assert_eq!(reference.len(), 19 * 12);
+    let options = Options {
+        start: Start::Rescaled(reference.clone()),
+        ..Options::default()
+    };
+    let all: Vec<usize> = (0..12).collect();
+    let f = fit(&m, &t, &all, false, &options, &mut |_| {}).unwrap();
+    let r = f.rescaling.as_ref().unwrap();
+    for (i, muscle) in m.muscles.iter().enumerate() {
+        // The mean over the 12 exercises of here / reference, here at the initial postures.
+        let each: Vec<f64> = f
+            .initial
+            .exercises
+            .iter()
+            .map(|e| {
+                let at = reference
+                    .iter()
+                    .find(|x| x.muscle == muscle.name && x.exercise == e.exercise)
+                    .unwrap();
+                e.muscles[i].length / at.length
+            })
+            .collect();
+        let ratio = each.iter().sum::<f64>() / 12.0;
+        let got = r.ratios[i].unwrap();
+        assert_eq!(got.exercises, 12);
+        assert!((got.ratio - ratio).abs() <= 1e-12, "{}", muscle.name);
+        let start = &r.model.muscles[i];
+        for (kind, a, b) in [
+            (
+                "Lom",
+                muscle.optimal_fiber_length,
+                start.optimal_fiber_length,
+            ),
+            ("Lst", muscle.tendon_slack_length, start.tendon_slack_length),
+        ] {
+            let (lo, hi) = (a.min.unwrap(), a.max.unwrap());
+            let expected = (a.value * ratio).clamp(lo, hi);
+            assert!(
+                (b.value - expected).abs() <= 1e-15,
+                "{} {kind}",
+                muscle.name
+            );
+        }
+        // The volume kept: Fom·Lom is the muscle's.
+        let work =
+            |x: &model_tool::model::Muscle| x.max_isometric_force() * x.optimal_fiber_length.value;
+        assert!(
+            (work(start) / work(muscle) - 1.0).abs() <= 1e-12,
+            "{}",
+            muscle.name
+        );
+    }
+    // The start's simulation is the rescaled model's, and it puts fewer fibres off the
+    // force–length curve than the model's values (the point of rescaling: our lines are
+    // shorter or longer than those the parameters were made for).
+    let again = Simulation::run(&r.model, &t, false).unwrap();
+    for (a, b) in again.exercises.iter().zip(&r.simulation.exercises) {
+        assert!((a.force - b.force).abs() <= 1e-9 * b.force);
+    }
+    let (initial_off, start_off) = (
+        fibres_off_the_curve(&f.initial),
+        fibres_off_the_curve(&r.simulation),
+    );
+    eprintln!(
+        "fibres outside 0.5-1.5 Lom of 228: initial {initial_off}, rescaled start {start_off}"
+    );
+    assert!(start_off < initial_off);
+    // Rescaled, the muscles start at about the thesis's initial fibre lengths (its Table 10
+    // initial column, Appendix C): what the rescaling is for.
+    let thesis = std::fs::read_to_string(common::root(
+        "tests/data/thesis/appendixC_initial_lengths.csv",
+    ))
+    .unwrap();
+    let (mut from_model, mut from_start) = (0.0, 0.0);
+    for line in thesis.lines().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let i = m.muscles.iter().position(|x| x.name == fields[0]).unwrap();
+        let pct: f64 = fields.last().unwrap().parse().unwrap();
+        from_model += (mean_fibre(&f.initial, i) - pct / 100.0).abs() / 19.0;
+        from_start += (mean_fibre(&r.simulation, i) - pct / 100.0).abs() / 19.0;
+    }
+    eprintln!(
+        "mean |l/Lom - thesis initial|: model's values {from_model:.3}, rescaled start {from_start:.3}"
+    );
+    assert!(from_start < 0.5 * from_model);
+    assert!(f.outcome.converged);
+    assert!(f.fitted.total_abs_error_pct() <= 96.0);
+    snapshot("fit_rescaled_all_12", &m, &f);
 }

@@ -146,6 +146,25 @@ fn bad_requests_write_nothing() {
     let out = tool(&["fit", m, bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("abduction"));
+    // Reference lengths for a muscle the model lacks, and an unreadable number.
+    let lengths = dir.join("lengths.csv");
+    std::fs::write(
+        &lengths,
+        "muscle,exercise,musculotendon_length_m\nrhomboid,elev_lo,0.12\nrmn,elev_lo,long\n",
+    )
+    .unwrap();
+    let out = tool(&["fit", m, TARGETS, "--rescale", lengths.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let at = lengths.display();
+    assert!(
+        err.contains(&format!(
+            "{at}:2:1: error: the model has no muscle 'rhomboid'"
+        )),
+        "{err}"
+    );
+    assert!(err.contains(&format!("{at}:3:13: error:")), "{err}");
+    std::fs::remove_file(&lengths).unwrap();
     let listed: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name())
@@ -233,6 +252,74 @@ fn params_restarts_and_report_do_what_they_say() {
         let text = std::fs::read_to_string(report.join(csv)).unwrap();
         assert!(text.lines().count() >= 13, "{csv}: {text}");
     }
+}
+
+#[test]
+fn the_rescaled_start_is_reported_beside_the_model_values() {
+    let dir = scratch("rescaled");
+    let model = dir.join("girdle.xml");
+    let report = dir.join("report");
+    let out = tool(&[
+        "fit",
+        model.to_str().unwrap(),
+        TARGETS,
+        "--rescale",
+        root("models/reference/white_thesis_musculotendon_lengths.csv")
+            .to_str()
+            .unwrap(),
+        "--restarts",
+        "0",
+        "--allow-unconverged",
+        "--format",
+        "json",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let fit: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let start = &fit["start"];
+    assert_eq!(start["kind"], "rescaled");
+    let muscles = start["muscles"].as_array().unwrap();
+    assert_eq!(muscles.len(), 19);
+    for (m, p) in muscles.iter().zip(fit["parameters"].as_array().unwrap()) {
+        // Lom and Lst scaled alike (neither at a bound at the start), the volume kept.
+        let ratio = m["ratio"].as_f64().unwrap();
+        let lom = p["optimal_fiber_length_m"]["initial"].as_f64().unwrap();
+        let fom = p["max_isometric_force_n"]["initial"].as_f64().unwrap();
+        let start_lom = m["optimal_fiber_length_m"].as_f64().unwrap();
+        assert!((start_lom / lom - ratio).abs() <= 1e-12, "{m}");
+        let start_fom = m["max_isometric_force_n"].as_f64().unwrap();
+        assert!(
+            (start_fom * start_lom / (fom * lom) - 1.0).abs() <= 1e-12,
+            "{m}"
+        );
+    }
+    let total = start["total_abs_error_pct"].as_f64().unwrap();
+    let sum: f64 = start["exercises"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["error_pct"].as_f64().unwrap().abs())
+        .sum();
+    assert!((total - sum).abs() <= 1e-9 * total);
+    assert!(total < fit["initial_total_abs_error_pct"].as_f64().unwrap());
+    // The model is written with the fitted values; the report has all three scenarios.
+    assert!(dir.join("girdle.fitted.xml").exists());
+    let index = std::fs::read_to_string(report.join("index.html")).unwrap();
+    for figure in [
+        "initial_fibre.svg",
+        "rescaled_start_fibre.svg",
+        "fitted_fibre.svg",
+    ] {
+        assert!(index.contains(&format!("src=\"{figure}\"")), "{figure}");
+        assert!(report.join(figure).exists(), "{figure}");
+    }
+    let tables = std::fs::read_to_string(report.join("fit.txt")).unwrap();
+    assert!(tables.contains("Rescaled start:") && tables.contains("rescaled start"));
 }
 
 #[test]

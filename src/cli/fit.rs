@@ -1,8 +1,11 @@
 use super::EXIT_USAGE;
+use model_tool::diagnostic::{Diagnostics, SourceFile};
 use model_tool::fit::objective::Kind;
+use model_tool::fit::rescale::Start;
 use model_tool::fit::selection::select;
 use model_tool::fit::{Options, Progress};
 use model_tool::format::patch::{MuscleParameter, ParameterChange, patch_muscle_parameters};
+use model_tool::format::reference_lengths::{ReferenceLength, read_reference_lengths};
 use model_tool::report::fit::{to_json, to_tables};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -54,6 +57,12 @@ pub struct Args {
     /// The most iterations of one solver run.
     #[arg(long, default_value_t = Options::default().solver.max_iterations)]
     max_iterations: usize,
+    /// Start from the model's Lom and Lst rescaled per muscle by the mean ratio of its
+    /// musculotendon lengths to those in this file (muscle,exercise,musculotendon_length_m; the
+    /// thesis's are models/reference/white_thesis_musculotendon_lengths.csv), at the initial
+    /// maximal-force postures; the volume is kept. Both starts are reported.
+    #[arg(long, value_name = "LENGTHS.csv")]
+    rescale: Option<PathBuf>,
     /// Also write the run's tables (fit.txt), JSON (fit.json), the fitted model's exercises
     /// (exercises.csv) and postures (poses.csv), and the HTML report of the initial and fitted
     /// models (index.html with SVG figures) into this directory (created if missing).
@@ -65,6 +74,26 @@ pub struct Args {
 pub enum Param {
     Lom,
     Lst,
+}
+
+/// The reference lengths file, its problems printed.
+fn reference_lengths(
+    model: &model_tool::model::Model,
+    exercises: &[&str],
+    path: &Path,
+) -> Result<Vec<ReferenceLength>, ExitCode> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        eprintln!("{}: error: cannot read: {e}", path.display());
+        ExitCode::from(EXIT_USAGE)
+    })?;
+    let source = SourceFile::new(path.display().to_string(), text);
+    let muscles: Vec<&str> = model.muscles.iter().map(|m| m.name.as_str()).collect();
+    let mut diags = Diagnostics::default();
+    let lengths = read_reference_lengths(&source, &muscles, exercises, &mut diags);
+    for d in diags.into_sorted() {
+        eprintln!("{}", source.locate(&d));
+    }
+    lengths.ok_or(ExitCode::from(1))
 }
 
 fn default_output(model: &Path) -> PathBuf {
@@ -112,10 +141,18 @@ pub fn run(args: Args) -> ExitCode {
             parameters.push(kind);
         }
     }
+    let start = match &args.rescale {
+        None => Start::Model,
+        Some(path) => match reference_lengths(&model, &names, path) {
+            Ok(r) => Start::Rescaled(r),
+            Err(code) => return code,
+        },
+    };
     let mut options = Options {
         restarts: args.restarts,
         seed: args.seed,
         parameters,
+        start,
         ..Options::default()
     };
     options.solver.max_iterations = args.max_iterations;
@@ -232,19 +269,26 @@ fn write_report(
         );
         return Err(ExitCode::from(EXIT_USAGE));
     }
-    // The HTML report of the run (docs/report.md): the initial and the fitted model.
-    let html = match report(&[
-        Scenario {
-            name: "initial",
-            model: initial,
-            simulation: &fit.initial,
-        },
-        Scenario {
-            name: "fitted",
-            model: &fit.model,
-            simulation: &fit.fitted,
-        },
-    ]) {
+    // The HTML report of the run (docs/report.md): the initial model, the rescaled start when
+    // the fit took one, and the fitted model.
+    let mut scenarios = vec![Scenario {
+        name: "initial",
+        model: initial,
+        simulation: &fit.initial,
+    }];
+    if let Some(r) = &fit.rescaling {
+        scenarios.push(Scenario {
+            name: "rescaled_start",
+            model: &r.model,
+            simulation: &r.simulation,
+        });
+    }
+    scenarios.push(Scenario {
+        name: "fitted",
+        model: &fit.model,
+        simulation: &fit.fitted,
+    });
+    let html = match report(&scenarios) {
         Ok((files, _)) => files,
         Err(e) => {
             eprintln!("error: cannot draw the report's figures: {e}");

@@ -11,6 +11,7 @@
 pub mod bounded_lm;
 pub mod objective;
 pub mod random;
+pub mod rescale;
 pub mod selection;
 
 use crate::exercise::{ExerciseResult, ForceTables, Simulator};
@@ -20,9 +21,12 @@ use crate::report::simulation::{Simulation, SimulationError};
 use bounded_lm::{Outcome, Settings, minimize};
 use objective::{Kind, Variable, residuals, set, values, variables};
 use random::XorShift;
+use rescale::{Rescaling, Start, ratios, start_values};
 
-/// The polish run's iteration budget, in multiples of a run's.
-pub const POLISH_BUDGET: usize = 10;
+/// The polish run's iteration budget, in multiples of a run's (the default start's polish
+/// converges in 29–313 iterations over seeds 1–3; the rescaled start's all-12 polish needed
+/// 607).
+pub const POLISH_BUDGET: usize = 20;
 
 /// How to fit.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +39,8 @@ pub struct Options {
     pub kick: f64,
     /// The parameter kinds fitted (of every muscle).
     pub parameters: Vec<Kind>,
+    /// Where the first run starts.
+    pub start: Start,
 }
 
 impl Default for Options {
@@ -51,6 +57,7 @@ impl Default for Options {
             seed: 1,
             kick: 0.15,
             parameters: vec![Kind::OptimalFiberLength, Kind::TendonSlackLength],
+            start: Start::Model,
         }
     }
 }
@@ -73,6 +80,8 @@ pub struct Fit {
     /// Indices of the fitted exercises among the simulation's.
     pub fitted_exercises: Vec<usize>,
     pub initial: Simulation,
+    /// The rescaled start, when the fit took one.
+    pub rescaling: Option<Rescaling>,
     pub fitted: Simulation,
     /// The best run's outcome.
     pub outcome: Outcome,
@@ -115,6 +124,18 @@ pub fn fit(
     let ranges = ForceTables::ranges(model, &families);
     let in_fit: Vec<bool> = (0..targets.len()).map(|i| fitted.contains(&i)).collect();
     let mut work = model.clone();
+    let rescaling = match &options.start {
+        Start::Model => None,
+        Start::Rescaled(reference) => {
+            let ratios = ratios(model, &initial, reference);
+            set(&mut work, &vars, &start_values(model, &vars, &ratios));
+            Some(Rescaling {
+                ratios,
+                simulation: Simulation::run_on(&work, &families, gravity)?,
+                model: work.clone(),
+            })
+        }
+    };
     let runs_total = 1 + options.restarts;
     let mut best: Option<Outcome> = None;
     let mut runs = Vec::with_capacity(runs_total);
@@ -128,7 +149,7 @@ pub fn fit(
             break;
         }
         let start: Vec<f64> = match &best {
-            None => values(model, &vars),
+            None => values(&work, &vars),
             Some(b) if polish => b.x.clone(),
             Some(b) => b
                 .x
@@ -178,6 +199,7 @@ pub fn fit(
         variables: vars,
         fitted_exercises: fitted.to_vec(),
         initial,
+        rescaling,
         fitted: simulated,
         outcome,
         runs,

@@ -5,6 +5,7 @@ pub mod document;
 pub mod patch;
 pub mod poses;
 pub mod read;
+pub mod reference_lengths;
 pub mod spanned;
 pub mod table;
 pub mod targets;

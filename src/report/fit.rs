@@ -5,6 +5,7 @@
 use super::simulation::{Simulation, error_pct};
 use crate::fit::Fit;
 use crate::fit::objective::{Kind, variables};
+use crate::fit::rescale::Rescaling;
 use crate::model::Model;
 use std::fmt::Write;
 
@@ -63,6 +64,24 @@ pub fn to_json_value(initial_model: &Model, f: &Fit) -> serde_json::Value {
         })
         .collect();
     v["initial_total_abs_error_pct"] = serde_json::json!(f.initial.total_abs_error_pct());
+    v["start"] = match &f.rescaling {
+        None => serde_json::json!({ "kind": "model" }),
+        Some(r) => serde_json::json!({
+            "kind": "rescaled",
+            "total_abs_error_pct": r.simulation.total_abs_error_pct(),
+            "muscles": r.model.muscles.iter().zip(&r.ratios).map(|(m, ratio)| serde_json::json!({
+                "muscle": m.name,
+                "ratio": ratio.map(|x| x.ratio),
+                "exercises": ratio.map_or(0, |x| x.exercises),
+                "optimal_fiber_length_m": m.optimal_fiber_length.value,
+                "tendon_slack_length_m": m.tendon_slack_length.value,
+                "max_isometric_force_n": m.max_isometric_force(),
+            })).collect::<Vec<_>>(),
+            "exercises": r.simulation.exercises.iter().map(|e| serde_json::json!({
+                "name": e.exercise, "force_n": e.force, "error_pct": error_pct(e),
+            })).collect::<Vec<_>>(),
+        }),
+    };
     v["iterations"] = serde_json::json!(f.iterations());
     v["evaluations"] = serde_json::json!(f.evaluations());
     v["converged"] = serde_json::json!(f.outcome.converged);
@@ -160,6 +179,47 @@ fn mean_fibre(s: &Simulation, muscle: usize) -> f64 {
         / s.exercises.len().max(1) as f64
 }
 
+/// The rescaled start (design §4.7): per muscle the ratio of its musculotendon lengths to the
+/// reference's and the start's parameters.
+fn rescaled_start(o: &mut String, initial_model: &Model, r: &Rescaling) {
+    let _ = writeln!(
+        o,
+        "Rescaled start: Lom and Lst times the mean ratio of the musculotendon lengths (here / reference) over the exercises, volume kept; - no reference"
+    );
+    let _ = writeln!(
+        o,
+        "{:<10} {:>7} {:>9}  {:>9} {:>9}  {:>9} {:>9}  {:>8}",
+        "muscle",
+        "ratio",
+        "exercises",
+        "Lom init",
+        "Lom start",
+        "Lst init",
+        "Lst start",
+        "Fom start"
+    );
+    for (i, m) in r.model.muscles.iter().enumerate() {
+        let init = &initial_model.muscles[i];
+        let (ratio, over) = match r.ratios[i] {
+            Some(x) => (format!("{:.3}", x.ratio), x.exercises.to_string()),
+            None => ("-".to_string(), "-".to_string()),
+        };
+        let _ = writeln!(
+            o,
+            "{:<10} {:>7} {:>9}  {:>9.4} {:>9.4}  {:>9.4} {:>9.4}  {:>8.1}",
+            m.name,
+            ratio,
+            over,
+            init.optimal_fiber_length.value,
+            m.optimal_fiber_length.value,
+            init.tendon_slack_length.value,
+            m.tendon_slack_length.value,
+            m.max_isometric_force()
+        );
+    }
+    o.push('\n');
+}
+
 /// Tables 5–10 of the run, then the fitted model's simulate tables.
 pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
     let mut o = String::new();
@@ -179,28 +239,39 @@ pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
             "NOT converged"
         }
     );
+    let start = f.rescaling.as_ref();
     let _ = writeln!(o, "Table 5: exercise forces (N) and errors (%)");
-    let _ = writeln!(
+    let _ = write!(
         o,
-        "{:<10} {:>6} {:>10} {:>10} {:>9} {:>10} {:>9}",
-        "exercise", "fitted", "measured", "initial", "error", "final", "error"
+        "{:<10} {:>6} {:>10} {:>10} {:>9}",
+        "exercise", "fitted", "measured", "initial", "error"
     );
-    for (a, b) in f.initial.exercises.iter().zip(&f.fitted.exercises) {
-        let fitted = f
-            .fitted_exercises
-            .iter()
-            .any(|&i| f.fitted.exercises[i].exercise == b.exercise);
-        let _ = writeln!(
+    if start.is_some() {
+        let _ = write!(o, " {:>10} {:>9}", "rescaled", "error");
+    }
+    let _ = writeln!(o, " {:>10} {:>9}", "final", "error");
+    for (k, (a, b)) in f
+        .initial
+        .exercises
+        .iter()
+        .zip(&f.fitted.exercises)
+        .enumerate()
+    {
+        let fitted = f.fitted_exercises.contains(&k);
+        let _ = write!(
             o,
-            "{:<10} {:>6} {:>10.1} {:>10.1} {:>9.1} {:>10.1} {:>9.1}",
+            "{:<10} {:>6} {:>10.1} {:>10.1} {:>9.1}",
             b.exercise,
             if fitted { "yes" } else { "no" },
             b.target.force,
             a.force,
-            error_pct(a),
-            b.force,
-            error_pct(b)
+            error_pct(a)
         );
+        if let Some(r) = start {
+            let s = &r.simulation.exercises[k];
+            let _ = write!(o, " {:>10.1} {:>9.1}", s.force, error_pct(s));
+        }
+        let _ = writeln!(o, " {:>10.1} {:>9.1}", b.force, error_pct(b));
     }
     let fitted_total: f64 = f
         .fitted_exercises
@@ -209,11 +280,18 @@ pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
         .sum();
     let _ = writeln!(
         o,
-        "TOTAL |% error|: initial {:.1}, final {:.1} (over the fitted exercises {:.1})\n",
+        "TOTAL |% error|: initial {:.1}, {}final {:.1} (over the fitted exercises {:.1})\n",
         f.initial.total_abs_error_pct(),
+        start.map_or(String::new(), |r| format!(
+            "rescaled start {:.1}, ",
+            r.simulation.total_abs_error_pct()
+        )),
         f.fitted.total_abs_error_pct(),
         fitted_total
     );
+    if let Some(r) = start {
+        rescaled_start(&mut o, initial_model, r);
+    }
     let _ = writeln!(
         o,
         "Tables 6-8: optimal fibre length Lom (m), tendon slack length Lst (m), Fom (N); * at a bound"
@@ -250,16 +328,19 @@ pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
     table9(&mut o, f);
     let _ = writeln!(
         o,
-        "Table 10: fibre length / Lom, mean over the exercises (initial, final)"
+        "Table 10: fibre length / Lom, mean over the exercises (initial, {}final)",
+        if start.is_some() {
+            "rescaled start, "
+        } else {
+            ""
+        }
     );
     for (i, m) in f.model.muscles.iter().enumerate() {
-        let _ = writeln!(
-            o,
-            "{:<10} {:>6.2} {:>6.2}",
-            m.name,
-            mean_fibre(&f.initial, i),
-            mean_fibre(&f.fitted, i)
-        );
+        let _ = write!(o, "{:<10} {:>6.2}", m.name, mean_fibre(&f.initial, i));
+        if let Some(r) = start {
+            let _ = write!(o, " {:>6.2}", mean_fibre(&r.simulation, i));
+        }
+        let _ = writeln!(o, " {:>6.2}", mean_fibre(&f.fitted, i));
     }
     o.push('\n');
     o.push_str(&super::simulation::to_tables(&f.model, &f.fitted));
