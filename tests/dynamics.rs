@@ -157,3 +157,91 @@ fn the_solution_holds_the_apparatus_and_the_contact_on_the_default_model() {
         assert!((app.force(&tau) - sum).abs() < 1e-9 * sum.abs().max(1.0));
     }
 }
+
+/// The reported contact forces are the constraint's forces: with one contact row removed from
+/// the KKT system and its reported normal force applied instead as an external force on that
+/// point (along the ellipsoid's outward normal), the motion is the same. Default model, default
+/// pose, every muscle pulling 100 N, each protocol and each contact point.
+#[test]
+fn a_contact_force_applied_in_place_of_its_constraint_gives_the_same_motion() {
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let solver = ConstraintSolver::new(&m).unwrap();
+    let chains = Chains::new(&m);
+    let mut frames = Frames::new(&m);
+    frames.update(&m, &solver.default_pose);
+    let mut paths = MusclePaths::new(&m);
+    paths.update(&m, &frames, true);
+    let n = m.coordinates.len();
+    let mut tau = vec![0.0; n];
+    for i in 0..m.muscles.len() {
+        for (t, r) in tau.iter_mut().zip(paths.moment_arms_of(i)) {
+            *t += 100.0 * r;
+        }
+    }
+    let contact = &m.constraints[0];
+    assert!(
+        m.coordinates.iter().all(|c| !c.locked),
+        "no locked rows to write out"
+    );
+    let norms = solver.gradient_norms(&m, &frames);
+    for protocol in &m.protocols {
+        let app = Apparatus::new(&m, &solver, &frames, &chains, protocol).unwrap();
+        let (qdd, _) = app.solve(&tau);
+        let forces = app.contact_forces(&norms, &tau);
+        // The same KKT system written out here (design §4.5): contact rows, held coordinates,
+        // the apparatus point along the humeral axis, the humerus's spin.
+        let contact_rows = solver.residuals_and_jacobian(&m, &frames).1;
+        let mut other: Vec<Vec<f64>> = Vec::new();
+        for (c, _) in &protocol.fixed {
+            let mut r = vec![0.0; n];
+            r[*c] = 1.0;
+            other.push(r);
+        }
+        let p = frames.point(protocol.apparatus.body, &protocol.apparatus.location);
+        let centre = frames.origin[m.joints[protocol.humeral_joint].child];
+        let axis = (p - centre).normalize();
+        let jp = mass_matrix::point_jacobian(&frames, &chains, protocol.apparatus.body, &p, n);
+        other.push(jp.iter().map(|c| axis.dot(c)).collect());
+        let jw = mass_matrix::angular_jacobian(&frames, &chains, protocol.apparatus.body, n);
+        other.push(jw.iter().map(|c| axis.dot(c)).collect());
+        let mm = mass_matrix(&m, &frames, &chains);
+        for (k, point) in contact.points.iter().enumerate() {
+            // Released: the other contact rows and the protocol's rows; the point's force added.
+            let rows: Vec<&Vec<f64>> = contact_rows
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != k)
+                .map(|(_, r)| r)
+                .chain(other.iter())
+                .collect();
+            let x = frames.point(point.body, &point.location);
+            let u = (x - contact.center).component_div(&contact.radii);
+            let outward = u.component_div(&contact.radii).normalize();
+            let jx = mass_matrix::point_jacobian(&frames, &chains, point.body, &x, n);
+            let size = n + rows.len();
+            let mut kkt = nalgebra::DMatrix::zeros(size, size);
+            let mut rhs = nalgebra::DVector::zeros(size);
+            kkt.view_mut((0, 0), (n, n)).copy_from(&mm);
+            for (i, r) in rows.iter().enumerate() {
+                for (j, v) in r.iter().enumerate() {
+                    kkt[(n + i, j)] = *v;
+                    kkt[(j, n + i)] = *v;
+                }
+            }
+            for c in 0..n {
+                rhs[c] = tau[c] + forces[k] * outward.dot(&jx[c]);
+            }
+            let released = kkt.lu().solve(&rhs).unwrap();
+            assert!(forces[k].abs() > 1.0, "{}: a force to check", point.name);
+            let difference = (released.rows(0, n) - &qdd).norm();
+            assert!(
+                difference <= 1e-9 * qdd.norm(),
+                "{} {}: {difference:e} of {:e} (force {:.1} N)",
+                protocol.name,
+                point.name,
+                qdd.norm(),
+                forces[k]
+            );
+        }
+    }
+}

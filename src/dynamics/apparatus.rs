@@ -128,6 +128,20 @@ impl Apparatus {
         )
     }
 
+    /// The normal force (N) the constraint surface exerts on each contact point under
+    /// generalized forces `tau`, positive pushing the point out of the surface; negative where
+    /// the bilateral constraint has to pull. `gradient_norms` are the contact rows' |∂g/∂x|
+    /// (`ConstraintSolver::gradient_norms`): the constraint force on a point is −λ·∂g/∂x, and
+    /// ∂g/∂x points out of the ellipsoid.
+    pub fn contact_forces(&self, gradient_norms: &[f64], tau: &[f64]) -> Vec<f64> {
+        let (_, multipliers) = self.solve(tau);
+        gradient_norms
+            .iter()
+            .zip(multipliers.iter())
+            .map(|(norm, lambda)| -lambda * norm)
+            .collect()
+    }
+
     /// The exercise force that gravity alone produces (to add when gravity is included).
     pub fn gravity_force(&self, model: &Model, frames: &Frames, chains: &Chains) -> f64 {
         self.force(gravity_forces(model, frames, chains).as_slice())

@@ -3,6 +3,7 @@
 //! exercise force (design §4.6).
 
 mod brent;
+mod contact;
 pub mod family;
 pub mod gradient;
 pub mod local;

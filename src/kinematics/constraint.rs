@@ -303,6 +303,17 @@ impl ConstraintSolver {
         }
         (g, rows)
     }
+
+    /// |∂g_i/∂x| per contact point (1/m), in the rows' order: the scale between a contact row's
+    /// multiplier and the normal force it stands for.
+    pub fn gradient_norms(&self, model: &Model, frames: &Frames) -> Vec<f64> {
+        model
+            .constraints
+            .iter()
+            .flat_map(|c| c.points.iter().map(move |p| (c, p)))
+            .map(|(c, p)| 2.0 * point_residual(frames, c, p).1.norm())
+            .collect()
+    }
 }
 
 /// (g, wᵀ so that ∂g/∂y = 2 w, the point in ground) for one point.

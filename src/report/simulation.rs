@@ -13,6 +13,9 @@ use std::fmt::Write;
 pub struct Simulation {
     pub model: String,
     pub exercises: Vec<ExerciseResult>,
+    /// Per exercise, the normal force (N, positive pushing) on each contact point of the
+    /// model's constraints (src/exercise/contact.rs).
+    pub contacts: Vec<Vec<f64>>,
 }
 
 impl Simulation {
@@ -54,9 +57,14 @@ impl Simulation {
             .iter()
             .map(|f| sim.maximum(f))
             .collect::<Result<Vec<_>, _>>()?;
+        let contacts = exercises
+            .iter()
+            .map(|e| sim.contact_forces(e))
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(Simulation {
             model: model.name.clone(),
             exercises,
+            contacts,
         })
     }
 
@@ -72,6 +80,15 @@ pub enum SimulationError {
     DefaultPose(String),
     #[error(transparent)]
     Exercise(#[from] ExerciseError),
+}
+
+/// (constraint, point) names of every contact point, in the order of `Simulation::contacts`.
+fn contact_points(model: &Model) -> impl Iterator<Item = (&str, &str)> {
+    model.constraints.iter().flat_map(|c| {
+        c.points
+            .iter()
+            .map(move |p| (c.name.as_str(), p.name.as_str()))
+    })
 }
 
 /// (force − target)/target·100, signed.
@@ -115,7 +132,16 @@ struct JsonExercise<'a> {
     coordinates: serde_json::Map<String, serde_json::Value>,
     posture_family: &'a str,
     at_limit: Option<&'a str>,
+    contact_forces: Vec<JsonContact<'a>>,
     muscles: Vec<JsonMuscleInExercise<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonContact<'a> {
+    constraint: &'a str,
+    point: &'a str,
+    /// N, positive pushing the point off the surface; negative: the constraint pulls.
+    normal_force_n: f64,
 }
 
 #[derive(Serialize)]
@@ -148,7 +174,8 @@ pub fn to_json_value(model: &Model, s: &Simulation) -> serde_json::Value {
         exercises: s
             .exercises
             .iter()
-            .map(|e| JsonExercise {
+            .zip(&s.contacts)
+            .map(|(e, contacts)| JsonExercise {
                 name: &e.exercise,
                 protocol: &e.protocol,
                 target_force_n: e.target.force,
@@ -166,6 +193,14 @@ pub fn to_json_value(model: &Model, s: &Simulation) -> serde_json::Value {
                     .collect(),
                 posture_family: &e.family,
                 at_limit: e.at_limit.as_deref(),
+                contact_forces: contact_points(model)
+                    .zip(contacts)
+                    .map(|((constraint, point), &f)| JsonContact {
+                        constraint,
+                        point,
+                        normal_force_n: f,
+                    })
+                    .collect(),
                 muscles: model
                     .muscles
                     .iter()
@@ -389,6 +424,20 @@ pub fn to_tables(model: &Model, s: &Simulation) -> String {
             " {mean:>9.3} {sd:>9.3} {lom:>9.4} {:>7.1}",
             mean / lom * 100.0
         );
+    }
+    if !model.constraints.is_empty() {
+        let _ = writeln!(
+            o,
+            "\nContact forces: the surface's normal force on each contact point (N; negative: the bilateral constraint pulls, where a real scapula would lift off)"
+        );
+        header(&mut o, "point", 24);
+        for (k, (constraint, point)) in contact_points(model).enumerate() {
+            let _ = write!(o, "{:<24}", format!("{constraint} {point}"));
+            for c in &s.contacts {
+                let _ = write!(o, " {:>9.1}", c[k]);
+            }
+            o.push('\n');
+        }
     }
     o
 }
