@@ -1,5 +1,4 @@
 use super::EXIT_USAGE;
-use model_tool::diagnostic::{Diagnostics, SourceFile};
 use model_tool::fit::objective::Kind;
 use model_tool::fit::rescale::Start;
 use model_tool::fit::selection::select;
@@ -82,18 +81,10 @@ fn reference_lengths(
     exercises: &[&str],
     path: &Path,
 ) -> Result<Vec<ReferenceLength>, ExitCode> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        eprintln!("{}: error: cannot read: {e}", path.display());
-        ExitCode::from(EXIT_USAGE)
-    })?;
-    let source = SourceFile::new(path.display().to_string(), text);
     let muscles: Vec<&str> = model.muscles.iter().map(|m| m.name.as_str()).collect();
-    let mut diags = Diagnostics::default();
-    let lengths = read_reference_lengths(&source, &muscles, exercises, &mut diags);
-    for d in diags.into_sorted() {
-        eprintln!("{}", source.locate(&d));
-    }
-    lengths.ok_or(ExitCode::from(1))
+    super::read_table_file(path, |source, diags| {
+        read_reference_lengths(source, &muscles, exercises, diags)
+    })
 }
 
 fn default_output(model: &Path) -> PathBuf {

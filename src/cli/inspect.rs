@@ -1,5 +1,3 @@
-use super::EXIT_USAGE;
-use model_tool::diagnostic::{Diagnostics, SourceFile};
 use model_tool::format::poses::read_poses;
 use model_tool::inspect::{inspect, to_csv, to_json};
 use std::path::PathBuf;
@@ -35,23 +33,10 @@ pub fn run(args: Args) -> ExitCode {
     let poses = match &args.poses {
         None => None,
         Some(path) => {
-            let text = match std::fs::read_to_string(path) {
-                Ok(t) => t,
-                Err(e) => {
-                    eprintln!("{}: error: cannot read: {e}", path.display());
-                    return ExitCode::from(EXIT_USAGE);
-                }
-            };
-            let source = SourceFile::new(path.display().to_string(), text);
             let names: Vec<&str> = model.coordinates.iter().map(|c| c.name.as_str()).collect();
-            let mut diags = Diagnostics::default();
-            let poses = read_poses(&source, &names, &mut diags);
-            for d in diags.into_sorted() {
-                eprintln!("{}", source.locate(&d));
-            }
-            match poses {
-                Some(p) => Some(p),
-                None => return ExitCode::from(1),
+            match super::read_table_file(path, |source, diags| read_poses(source, &names, diags)) {
+                Ok(p) => Some(p),
+                Err(code) => return code,
             }
         }
     };

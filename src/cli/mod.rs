@@ -91,6 +91,28 @@ pub fn load(
     loaded.into_model().map_err(|_| ExitCode::from(1))
 }
 
+/// Reads a table file (targets, poses, reference lengths) with `read`, printing its problems
+/// at their line and column: exit 2 when the file cannot be read, 1 when it has errors.
+pub fn read_table_file<T>(
+    path: &std::path::Path,
+    read: impl FnOnce(
+        &model_tool::diagnostic::SourceFile,
+        &mut model_tool::diagnostic::Diagnostics,
+    ) -> Option<T>,
+) -> Result<T, ExitCode> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        eprintln!("{}: error: cannot read: {e}", path.display());
+        ExitCode::from(EXIT_USAGE)
+    })?;
+    let source = model_tool::diagnostic::SourceFile::new(path.display().to_string(), text);
+    let mut diags = model_tool::diagnostic::Diagnostics::default();
+    let out = read(&source, &mut diags);
+    for d in diags.into_sorted() {
+        eprintln!("{}", source.locate(&d));
+    }
+    out.ok_or(ExitCode::from(1))
+}
+
 /// Prints `text`, or writes it atomically to `output`.
 pub fn emit(output: Option<&std::path::Path>, text: &str) -> ExitCode {
     match output {

@@ -1,5 +1,3 @@
-use super::EXIT_USAGE;
-use model_tool::diagnostic::{Diagnostics, SourceFile};
 use model_tool::format::targets::read_targets;
 use model_tool::report::simulation::{Simulation, to_csv, to_json, to_poses_csv, to_tables};
 use std::path::PathBuf;
@@ -36,18 +34,10 @@ pub fn targets(
     model: &model_tool::model::Model,
     path: &std::path::Path,
 ) -> Result<Vec<model_tool::format::targets::Target>, ExitCode> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        eprintln!("{}: error: cannot read: {e}", path.display());
-        ExitCode::from(EXIT_USAGE)
-    })?;
-    let source = SourceFile::new(path.display().to_string(), text);
     let protocols: Vec<&str> = model.protocols.iter().map(|p| p.name.as_str()).collect();
-    let mut diags = Diagnostics::default();
-    let targets = read_targets(&source, &protocols, &mut diags);
-    for d in diags.into_sorted() {
-        eprintln!("{}", source.locate(&d));
-    }
-    targets.ok_or(ExitCode::from(1))
+    super::read_table_file(path, |source, diags| {
+        read_targets(source, &protocols, diags)
+    })
 }
 
 pub fn run(args: Args) -> ExitCode {
