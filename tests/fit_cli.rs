@@ -206,10 +206,12 @@ fn params_restarts_and_report_do_what_they_say() {
         String::from_utf8_lossy(&out.stderr)
     );
     let fit: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    // No restarts: one run, and a polish only when that run stopped on its iteration limit.
+    // No restarts: one run, then polish runs only while the last stopped on its iteration
+    // limit.
     let runs = fit["runs"].as_array().unwrap();
+    let (last, before) = runs.split_last().unwrap();
     assert!(
-        runs.len() == 1 || (runs.len() == 2 && runs[0]["converged"] == false),
+        before.iter().all(|r| r["converged"] == false) && last["converged"] == fit["converged"],
         "{runs:?}"
     );
     for p in fit["parameters"].as_array().unwrap() {

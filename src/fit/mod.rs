@@ -23,10 +23,12 @@ use objective::{Kind, Variable, residuals, set, values, variables};
 use random::XorShift;
 use rescale::{Rescaling, Start, ratios, start_values};
 
-/// The polish run's iteration budget, in multiples of a run's (the default start's polish
-/// converges in 29–313 iterations over seeds 1–3; the rescaled start's all-12 polish needed
-/// 607).
-pub const POLISH_BUDGET: usize = 20;
+/// The polish's iteration budget, in multiples of a run's (seed 4's all-12 polish needs 1277).
+pub const POLISH_BUDGET: usize = 40;
+/// One polish run's iterations, in multiples of a run's: a run still going then is restarted
+/// from where it stopped with its damping afresh (as one run of 1200 iterations, the all-12
+/// polish of seeds 7, 8 and 10 did not converge; in runs of 300 it converges in 316–476).
+pub const POLISH_SEGMENT: usize = 5;
 
 /// How to fit.
 #[derive(Clone, Debug, PartialEq)]
@@ -136,36 +138,14 @@ pub fn fit(
             })
         }
     };
+    let first = values(&work, &vars);
     let runs_total = 1 + options.restarts;
     let mut best: Option<Outcome> = None;
-    let mut runs = Vec::with_capacity(runs_total);
+    let mut runs: Vec<Outcome> = Vec::with_capacity(runs_total + 1);
     let mut random = XorShift::new(options.seed);
-    // The runs: the model's values, the kicked restarts, and, when the best run stopped on its
-    // iteration limit, one more from where it stopped (a polish, unkicked).
-    for run in 0..=runs_total {
-        // The run after the last restart is the polish, only when the best stopped unconverged.
-        let polish = run == runs_total;
-        if polish && best.as_ref().is_none_or(|b| b.converged) {
-            break;
-        }
-        let start: Vec<f64> = match &best {
-            None => values(&work, &vars),
-            Some(b) if polish => b.x.clone(),
-            Some(b) => b
-                .x
-                .iter()
-                .zip(vars.iter())
-                .map(|(x, v)| (x * (1.0 + options.kick * random.symmetric())).clamp(v.min, v.max))
-                .collect(),
-        };
-        let best_cost = best.as_ref().map_or(f64::INFINITY, |b| b.cost);
+    let mut solve = |start: &[f64], solver: Settings, run: usize, best_cost: f64| {
         let mut run_best = f64::INFINITY;
-        // The polish has POLISH_BUDGET times the budget of a run: it is the one that must converge.
-        let mut solver = options.solver;
-        if polish {
-            solver.max_iterations *= POLISH_BUDGET;
-        }
-        let outcome = minimize(&start, &lo, &hi, solver, |x| {
+        minimize(start, &lo, &hi, solver, |x| {
             set(&mut work, &vars, x);
             let sim = Simulator::new(&work, gravity).ok()?;
             let tables = ForceTables::new(&work, &ranges);
@@ -182,14 +162,39 @@ pub fn fit(
                 best_cost: best_cost.min(run_best),
             });
             Some((r, j))
-        });
+        })
+    };
+    // The runs: the model's values (or the rescaled start), then the kicked restarts.
+    for run in 0..runs_total {
+        let start: Vec<f64> = match &best {
+            None => first.clone(),
+            Some(b) => b
+                .x
+                .iter()
+                .zip(vars.iter())
+                .map(|(x, v)| (x * (1.0 + options.kick * random.symmetric())).clamp(v.min, v.max))
+                .collect(),
+        };
+        let best_cost = best.as_ref().map_or(f64::INFINITY, |b| b.cost);
+        let outcome = solve(&start, options.solver, run, best_cost);
         runs.push(outcome.clone());
-        if best
-            .as_ref()
-            .is_none_or(|b| outcome.cost < b.cost || polish)
-        {
+        if best.as_ref().is_none_or(|b| outcome.cost < b.cost) {
             best = Some(outcome);
         }
+    }
+    // When the best run stopped on its iteration limit, the polish: unkicked runs from where it
+    // stopped, each of POLISH_SEGMENT times a run's iterations and starting its damping afresh,
+    // until one converges or POLISH_BUDGET times a run's iterations are spent.
+    let mut spent = 0;
+    let budget = POLISH_BUDGET * options.solver.max_iterations;
+    while let Some(b) = best.as_ref().filter(|b| !b.converged && spent < budget) {
+        let mut solver = options.solver;
+        solver.max_iterations =
+            (POLISH_SEGMENT * options.solver.max_iterations).min(budget - spent);
+        let outcome = solve(&b.x.clone(), solver, runs.len(), b.cost);
+        spent += outcome.iterations.max(1);
+        runs.push(outcome.clone());
+        best = Some(outcome);
     }
     let outcome = best.expect("at least one run");
     set(&mut work, &vars, &outcome.x);
