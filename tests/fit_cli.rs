@@ -309,8 +309,17 @@ fn the_rescaled_start_is_reported_beside_the_model_values() {
         .sum();
     assert!((total - sum).abs() <= 1e-9 * total);
     assert!(total < fit["initial_total_abs_error_pct"].as_f64().unwrap());
-    // The model is written with the fitted values; the report has all three scenarios.
-    assert!(dir.join("girdle.fitted.xml").exists());
+    // The model is written with the fitted values only (the start is not written); the report
+    // has all three scenarios.
+    let input = std::fs::read_to_string(root("models/shoulder_girdle.xml")).unwrap();
+    let text = std::fs::read_to_string(dir.join("girdle.fitted.xml")).unwrap();
+    assert_eq!(input.lines().count(), text.lines().count());
+    for (a, b) in input.lines().zip(text.lines()).filter(|(a, b)| a != b) {
+        assert!(
+            b.contains("<optimal_fiber_length") || b.contains("<tendon_slack_length"),
+            "{a}\n{b}"
+        );
+    }
     let index = std::fs::read_to_string(report.join("index.html")).unwrap();
     for figure in [
         "initial_fibre.svg",
