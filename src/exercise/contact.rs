@@ -6,38 +6,25 @@
 //! reported maximum relies on the thorax holding it there.
 
 use super::{ExerciseError, ExerciseResult, Simulator};
-use crate::dynamics::Apparatus;
 use crate::dynamics::mass_matrix::gravity_forces;
-use crate::kinematics::Frames;
-use crate::path::MusclePaths;
 
 impl Simulator<'_> {
     /// The normal force (N, positive pushing) on every contact point of the model's
     /// constraints, in their order, at `result`'s posture and muscle forces.
     pub fn contact_forces(&self, result: &ExerciseResult) -> Result<Vec<f64>, ExerciseError> {
         let m = self.model;
-        let q = &result.coordinates;
-        let mut frames = Frames::new(m);
-        frames.update(m, q);
-        let mut paths = MusclePaths::new(m);
-        paths.update(m, &frames, true);
         let protocol =
             m.protocol_index(&result.protocol)
                 .ok_or_else(|| ExerciseError::NoProtocol {
                     exercise: result.exercise.clone(),
                     protocol: result.protocol.clone(),
                 })?;
-        let app = Apparatus::new(
-            m,
-            &self.solver,
-            &frames,
-            &self.chains,
-            &m.protocols[protocol],
-        )
-        .map_err(|source| ExerciseError::Apparatus {
-            exercise: result.exercise.clone(),
-            source,
-        })?;
+        let (frames, paths, app) =
+            self.mechanics_at(protocol, &result.coordinates)
+                .map_err(|source| ExerciseError::Apparatus {
+                    exercise: result.exercise.clone(),
+                    source,
+                })?;
         // τ = Σ F_m·r_m, r = −∂L/∂q.
         let mut tau = if self.gravity {
             gravity_forces(m, &frames, &self.chains).as_slice().to_vec()

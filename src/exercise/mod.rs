@@ -161,8 +161,13 @@ impl<'a> Simulator<'a> {
         })
     }
 
-    /// What the posture `q` gives independently of the muscle parameters.
-    pub fn geometry_at(&self, protocol: usize, q: &[f64]) -> Result<Geometry, ApparatusError> {
+    /// The bodies' frames, the muscle paths with their moment arms, and the protocol's factored
+    /// KKT system at posture `q`.
+    fn mechanics_at(
+        &self,
+        protocol: usize,
+        q: &[f64],
+    ) -> Result<(Frames, MusclePaths, Apparatus), ApparatusError> {
         let m = self.model;
         let mut frames = Frames::new(m);
         frames.update(m, q);
@@ -175,6 +180,13 @@ impl<'a> Simulator<'a> {
             &self.chains,
             &m.protocols[protocol],
         )?;
+        Ok((frames, paths, app))
+    }
+
+    /// What the posture `q` gives independently of the muscle parameters.
+    pub fn geometry_at(&self, protocol: usize, q: &[f64]) -> Result<Geometry, ApparatusError> {
+        let m = self.model;
+        let (frames, paths, app) = self.mechanics_at(protocol, q)?;
         Ok(Geometry {
             gains: (0..m.muscles.len())
                 .map(|i| app.gain(paths.moment_arms_of(i)))
