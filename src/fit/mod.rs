@@ -2,11 +2,13 @@
 //! exercise forces match the measured ones, each evaluation re-finding every exercise's
 //! maximal-force posture along its (once traced) posture family.
 //!
-//! Global strategy: bounded Levenberg–Marquardt from the model's values, then `restarts` more
-//! runs, each from the best point so far with every parameter kicked by a uniform random factor
-//! within ±`kick` (a seeded xorshift generator: the same seed gives the same fit). The cost has
-//! kinks where an exercise's winning posture switches between local maxima of its family, and
-//! a local solver stalls at them; the kicks get it past (docs/fit.md has the figures).
+//! Global strategy: bounded Levenberg–Marquardt from the model's values (or the rescaled start,
+//! `rescale.rs`), then `restarts` more runs, each from the best point so far with every
+//! parameter kicked by a uniform random factor within ±`kick` (a seeded xorshift generator: the
+//! same seed gives the same fit), then, when the best run stopped on its iteration limit, the
+//! polish (unkicked runs from there until one converges). The cost has kinks where an
+//! exercise's winning posture switches between local maxima of its family, and a local solver
+//! stalls at them; the kicks get it past (docs/fit.md has the figures).
 
 pub mod bounded_lm;
 pub mod objective;
