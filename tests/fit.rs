@@ -66,10 +66,14 @@ fn mean_fibre_lengths(f: &Fit) -> Vec<(String, f64)> {
 fn snapshot(name: &str, m: &Model, f: &Fit) {
     // Tables 5–10 of the run (the simulate tables that follow them are those of the fitted
     // model; the initial model's are snapshotted in tests/simulate.rs).
+    // The fitted model's contact forces follow: where its maxima lean on the thorax pulling
+    // the scapula (docs/fit.md).
     let tables = model_tool::report::fit::to_tables(m, f);
     let head = tables.split("\nModel '").next().unwrap();
+    let contact = tables.split("\nContact forces:").nth(1).unwrap();
+    let text = format!("{head}\nContact forces:{contact}");
     insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
-        insta::assert_snapshot!(name, head);
+        insta::assert_snapshot!(name, text);
     });
 }
 
@@ -221,10 +225,32 @@ fn the_rescaled_start_scales_each_muscle_by_its_musculotendon_length_ratio() {
         fibres_off_the_curve(&f.initial),
         fibres_off_the_curve(&r.simulation),
     );
+    // The thesis's own initial set on its own geometry (Appendix C, Table 6): fewer still.
+    let lengths = std::fs::read_to_string(common::root(
+        "tests/data/thesis/appendixC_initial_lengths.csv",
+    ))
+    .unwrap();
+    let thesis_off = lengths
+        .lines()
+        .skip(1)
+        .map(|line| {
+            let fields: Vec<f64> = line
+                .split(',')
+                .skip(1)
+                .map(|x| x.parse().unwrap())
+                .collect();
+            let lom = fields[14];
+            fields[..12]
+                .iter()
+                .filter(|l| !(0.5..=1.5).contains(&(*l / lom)))
+                .count()
+        })
+        .sum::<usize>();
     eprintln!(
-        "fibres outside 0.5-1.5 Lom of 228: initial {initial_off}, rescaled start {start_off}"
+        "fibres outside 0.5-1.5 Lom of 228: initial {initial_off}, rescaled start {start_off}, thesis {thesis_off}"
     );
     assert!(start_off < initial_off);
+    assert!(thesis_off <= start_off);
     // Rescaled, the muscles start at about the thesis's initial fibre lengths (its Table 10
     // initial column, Appendix C): what the rescaling is for.
     let thesis = std::fs::read_to_string(common::root(
