@@ -170,6 +170,7 @@ fn the_rescaled_start_scales_each_muscle_by_its_musculotendon_length_ratio() {
     let all: Vec<usize> = (0..12).collect();
     let f = fit(&m, &t, &all, false, &options, &mut |_| {}).unwrap();
     let r = f.rescaling.as_ref().unwrap();
+    let mut widest = (0.0f64, 0);
     for (i, muscle) in m.muscles.iter().enumerate() {
         // The mean over the 12 exercises of here / reference, here at the initial postures.
         let each: Vec<f64> = f
@@ -185,6 +186,18 @@ fn the_rescaled_start_scales_each_muscle_by_its_musculotendon_length_ratio() {
             })
             .collect();
         let ratio = each.iter().sum::<f64>() / 12.0;
+        // The ratio of the means, which the documented choice is not (docs/fit.md).
+        let (here, there): (f64, f64) = f
+            .initial
+            .exercises
+            .iter()
+            .zip(&each)
+            .map(|(e, q)| (e.muscles[i].length, e.muscles[i].length / q))
+            .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+        let apart = (ratio / (here / there) - 1.0).abs();
+        if apart > widest.0 {
+            widest = (apart, i);
+        }
         let got = r.ratios[i].unwrap();
         assert_eq!(got.exercises, 12);
         assert!((got.ratio - ratio).abs() <= 1e-12, "{}", muscle.name);
@@ -214,6 +227,15 @@ fn the_rescaled_start_scales_each_muscle_by_its_musculotendon_length_ratio() {
             muscle.name
         );
     }
+    eprintln!(
+        "mean ratio against ratio of means: widest {:.2} % ({})",
+        100.0 * widest.0,
+        m.muscles[widest.1].name
+    );
+    assert!(
+        widest.0 > 0.01,
+        "the two definitions differ enough to matter"
+    );
     // The start's simulation is the rescaled model's, and it puts fewer fibres off the
     // force–length curve than the model's values (the point of rescaling: our lines are
     // shorter or longer than those the parameters were made for).
