@@ -63,6 +63,32 @@ fn mean_fibre_lengths(f: &Fit) -> Vec<(String, f64)> {
         .collect()
 }
 
+/// The largest passive force of an inactive muscle as a share of its exercise's active muscle
+/// force, and where.
+fn largest_inactive_passive_share(f: &Fit) -> (f64, String) {
+    let mut worst = (0.0f64, String::new());
+    for e in &f.fitted.exercises {
+        let active: f64 = e
+            .muscles
+            .iter()
+            .filter(|m| m.activation == model_tool::exercise::Activation::On)
+            .map(|m| m.state.force)
+            .sum();
+        for (i, mu) in e.muscles.iter().enumerate() {
+            if mu.activation != model_tool::exercise::Activation::On {
+                let share = mu.state.passive_force / active;
+                if share > worst.0 {
+                    worst = (
+                        share,
+                        format!("{} at {}", f.model.muscles[i].name, e.exercise),
+                    );
+                }
+            }
+        }
+    }
+    worst
+}
+
 fn snapshot(name: &str, m: &Model, f: &Fit) {
     // Tables 5–10 of the run (the simulate tables that follow them are those of the fitted
     // model; the initial model's are snapshotted in tests/simulate.rs).
@@ -90,26 +116,7 @@ fn the_all_12_fit_reaches_the_thesis_optimum_with_muscles_near_their_optimal_len
     }
     // The goal on antagonists (the thesis's optimum leaned on up to 455 N of passive
     // force): no inactive muscle's passive force above 5 % of the exercise's active muscle force.
-    let mut worst = (0.0f64, String::new());
-    for e in &f.fitted.exercises {
-        let active: f64 = e
-            .muscles
-            .iter()
-            .filter(|m| m.activation == model_tool::exercise::Activation::On)
-            .map(|m| m.state.force)
-            .sum();
-        for (i, mu) in e.muscles.iter().enumerate() {
-            if mu.activation != model_tool::exercise::Activation::On {
-                let share = mu.state.passive_force / active;
-                if share > worst.0 {
-                    worst = (
-                        share,
-                        format!("{} at {}", f.model.muscles[i].name, e.exercise),
-                    );
-                }
-            }
-        }
-    }
+    let worst = largest_inactive_passive_share(&f);
     eprintln!(
         "largest inactive passive force: {:.1} % ({})",
         100.0 * worst.0,
@@ -293,5 +300,12 @@ fn the_rescaled_start_scales_each_muscle_by_its_musculotendon_length_ratio() {
     assert!(from_start < 0.5 * from_model);
     assert!(f.outcome.converged);
     assert!(f.fitted.total_abs_error_pct() <= 96.0);
+    let worst = largest_inactive_passive_share(&f);
+    eprintln!(
+        "largest inactive passive force: {:.1} % ({})",
+        100.0 * worst.0,
+        worst.1
+    );
+    assert!(worst.0 <= 0.05, "{worst:?}");
     snapshot("fit_rescaled_all_12", &m, &f);
 }
