@@ -63,6 +63,18 @@ fn mean_fibre_lengths(f: &Fit) -> Vec<(String, f64)> {
         .collect()
 }
 
+/// The goal on antagonists (the thesis's optimum leaned on up to 455 N of passive
+/// force): no inactive muscle's passive force above 5 % of the exercise's active muscle force.
+fn passive_share_within_goal(f: &Fit) {
+    let worst = largest_inactive_passive_share(f);
+    eprintln!(
+        "largest inactive passive force: {:.1} % ({})",
+        100.0 * worst.0,
+        worst.1
+    );
+    assert!(worst.0 <= 0.05, "{worst:?}");
+}
+
 /// The largest passive force of an inactive muscle as a share of its exercise's active muscle
 /// force, and where.
 fn largest_inactive_passive_share(f: &Fit) -> (f64, String) {
@@ -114,15 +126,7 @@ fn the_all_12_fit_reaches_the_thesis_optimum_with_muscles_near_their_optimal_len
     for (name, mean) in mean_fibre_lengths(&f) {
         assert!((0.6..=1.4).contains(&mean), "{name}: mean l/Lom {mean:.3}");
     }
-    // The goal on antagonists (the thesis's optimum leaned on up to 455 N of passive
-    // force): no inactive muscle's passive force above 5 % of the exercise's active muscle force.
-    let worst = largest_inactive_passive_share(&f);
-    eprintln!(
-        "largest inactive passive force: {:.1} % ({})",
-        100.0 * worst.0,
-        worst.1
-    );
-    assert!(worst.0 <= 0.05, "{worst:?}");
+    passive_share_within_goal(&f);
     snapshot("fit_default_all_12", &m, &f);
 }
 
@@ -300,12 +304,6 @@ fn the_rescaled_start_scales_each_muscle_by_its_musculotendon_length_ratio() {
     assert!(from_start < 0.5 * from_model);
     assert!(f.outcome.converged);
     assert!(f.fitted.total_abs_error_pct() <= 96.0);
-    let worst = largest_inactive_passive_share(&f);
-    eprintln!(
-        "largest inactive passive force: {:.1} % ({})",
-        100.0 * worst.0,
-        worst.1
-    );
-    assert!(worst.0 <= 0.05, "{worst:?}");
+    passive_share_within_goal(&f);
     snapshot("fit_rescaled_all_12", &m, &f);
 }

@@ -176,29 +176,27 @@ fn bad_requests_write_nothing() {
     );
 }
 
-#[test]
-fn params_restarts_and_report_do_what_they_say() {
-    let dir = scratch("params");
+/// `fit` of a scratch copy of the default model with `options`, JSON on stdout and a report
+/// directory; it must succeed. (The scratch directory, the report directory, the output.)
+fn fit_with_report(name: &str, options: &[&str]) -> (PathBuf, PathBuf, std::process::Output) {
+    let dir = scratch(name);
     let model = dir.join("girdle.xml");
     let report = dir.join("report");
-    let out = tool(&[
-        "fit",
-        model.to_str().unwrap(),
-        TARGETS,
-        "--params",
-        "lom",
-        "--restarts",
-        "0",
-        "--format",
-        "json",
-        "--report",
-        report.to_str().unwrap(),
-    ]);
+    let mut args = vec!["fit", model.to_str().unwrap(), TARGETS];
+    args.extend_from_slice(options);
+    args.extend_from_slice(&["--format", "json", "--report", report.to_str().unwrap()]);
+    let out = tool(&args);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    (dir, report, out)
+}
+
+#[test]
+fn params_restarts_and_report_do_what_they_say() {
+    let (dir, report, out) = fit_with_report("params", &["--params", "lom", "--restarts", "0"]);
     // No progress bar or chatter when stderr is not a terminal.
     assert!(
         out.stderr.is_empty(),
@@ -223,10 +221,8 @@ fn params_restarts_and_report_do_what_they_say() {
     // Only Lom lines change.
     let input = std::fs::read_to_string(root("models/shoulder_girdle.xml")).unwrap();
     let text = std::fs::read_to_string(dir.join("girdle.fitted.xml")).unwrap();
-    let changed: Vec<&str> = input
-        .lines()
-        .zip(text.lines())
-        .filter(|(a, b)| a != b)
+    let changed: Vec<&str> = common::changed_elements(&input, &text)
+        .into_iter()
         .map(|(a, _)| a)
         .collect();
     assert!(!changed.is_empty());
@@ -258,29 +254,16 @@ fn params_restarts_and_report_do_what_they_say() {
 
 #[test]
 fn the_rescaled_start_is_reported_beside_the_model_values() {
-    let dir = scratch("rescaled");
-    let model = dir.join("girdle.xml");
-    let report = dir.join("report");
-    let out = tool(&[
-        "fit",
-        model.to_str().unwrap(),
-        TARGETS,
-        "--rescale",
-        root("models/reference/white_thesis_musculotendon_lengths.csv")
-            .to_str()
-            .unwrap(),
-        "--restarts",
-        "0",
-        "--allow-unconverged",
-        "--format",
-        "json",
-        "--report",
-        report.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let lengths = root("models/reference/white_thesis_musculotendon_lengths.csv");
+    let (dir, report, out) = fit_with_report(
+        "rescaled",
+        &[
+            "--rescale",
+            lengths.to_str().unwrap(),
+            "--restarts",
+            "0",
+            "--allow-unconverged",
+        ],
     );
     let fit: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let start = &fit["start"];
@@ -313,8 +296,7 @@ fn the_rescaled_start_is_reported_beside_the_model_values() {
     // has all three scenarios.
     let input = std::fs::read_to_string(root("models/shoulder_girdle.xml")).unwrap();
     let text = std::fs::read_to_string(dir.join("girdle.fitted.xml")).unwrap();
-    assert_eq!(input.lines().count(), text.lines().count());
-    for (a, b) in input.lines().zip(text.lines()).filter(|(a, b)| a != b) {
+    for (a, b) in common::changed_elements(&input, &text) {
         assert!(
             b.contains("<optimal_fiber_length") || b.contains("<tendon_slack_length"),
             "{a}\n{b}"
