@@ -93,26 +93,54 @@ fn a_fully_held_lever_gives_the_static_force() {
     );
 }
 
-#[test]
-fn the_solution_holds_the_apparatus_and_the_contact_on_the_default_model() {
+/// The default model at its default pose, and the generalized forces of all its muscles
+/// pulling 100 N.
+struct AtRest {
+    m: model_tool::model::Model,
+    solver: ConstraintSolver,
+    chains: Chains,
+    frames: Frames,
+    paths: MusclePaths,
+    tau: Vec<f64>,
+}
+
+fn default_model_at_rest() -> AtRest {
     let m = common::model_file("models/shoulder_girdle.xml");
     let solver = ConstraintSolver::new(&m).unwrap();
     let chains = Chains::new(&m);
     let mut frames = Frames::new(&m);
-    let q = solver.default_pose.clone();
-    frames.update(&m, &q);
+    frames.update(&m, &solver.default_pose);
     let mut paths = MusclePaths::new(&m);
     paths.update(&m, &frames, true);
-    let n = m.coordinates.len();
+    let mut tau = vec![0.0; m.coordinates.len()];
+    for i in 0..m.muscles.len() {
+        for (t, r) in tau.iter_mut().zip(paths.moment_arms_of(i)) {
+            *t += 100.0 * r;
+        }
+    }
+    AtRest {
+        m,
+        solver,
+        chains,
+        frames,
+        paths,
+        tau,
+    }
+}
+
+#[test]
+fn the_solution_holds_the_apparatus_and_the_contact_on_the_default_model() {
+    let AtRest {
+        m,
+        solver,
+        chains,
+        frames,
+        paths,
+        tau,
+    } = default_model_at_rest();
+    let q = solver.default_pose.clone();
     for protocol in &m.protocols {
         let app = Apparatus::new(&m, &solver, &frames, &chains, protocol).unwrap();
-        // Generalized forces of all muscles pulling 100 N.
-        let mut tau = vec![0.0; n];
-        for i in 0..m.muscles.len() {
-            for (t, r) in tau.iter_mut().zip(paths.moment_arms_of(i)) {
-                *t += 100.0 * r;
-            }
-        }
         let (qdd, _) = app.solve(&tau);
         assert!(qdd.norm() > 1e-3, "something moves");
         // Along q(t) = q + ½ q̈ t² the apparatus point does not move along the axis, the
@@ -164,20 +192,15 @@ fn the_solution_holds_the_apparatus_and_the_contact_on_the_default_model() {
 /// pose, every muscle pulling 100 N, each protocol and each contact point.
 #[test]
 fn a_contact_force_applied_in_place_of_its_constraint_gives_the_same_motion() {
-    let m = common::model_file("models/shoulder_girdle.xml");
-    let solver = ConstraintSolver::new(&m).unwrap();
-    let chains = Chains::new(&m);
-    let mut frames = Frames::new(&m);
-    frames.update(&m, &solver.default_pose);
-    let mut paths = MusclePaths::new(&m);
-    paths.update(&m, &frames, true);
+    let AtRest {
+        m,
+        solver,
+        chains,
+        frames,
+        tau,
+        ..
+    } = default_model_at_rest();
     let n = m.coordinates.len();
-    let mut tau = vec![0.0; n];
-    for i in 0..m.muscles.len() {
-        for (t, r) in tau.iter_mut().zip(paths.moment_arms_of(i)) {
-            *t += 100.0 * r;
-        }
-    }
     let contact = &m.constraints[0];
     assert!(
         m.coordinates.iter().all(|c| !c.locked),
