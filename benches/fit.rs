@@ -44,7 +44,7 @@ fn fit_all_12_first_run_only(bencher: divan::Bencher) {
 /// equilibria throughout (what `simulate` does after tracing).
 #[divan::bench(sample_count = 20)]
 fn one_evaluation_12_exercises(bencher: divan::Bencher) {
-    use model_tool::report::simulation::Simulation;
+    use model_tool::simulation::Simulation;
     let m = common::default_model();
     let targets = common::garner_shim_targets(&m);
     let families = Simulation::families(&m, &targets, false).unwrap();
@@ -61,7 +61,7 @@ fn one_evaluation_12_exercises(bencher: divan::Bencher) {
 fn one_fit_evaluation_12_exercises(bencher: divan::Bencher) {
     use model_tool::exercise::{ExerciseResult, ForceTables, Simulator};
     use model_tool::fit::objective::{residuals, variables};
-    use model_tool::report::simulation::Simulation;
+    use model_tool::simulation::Simulation;
     let m = common::default_model();
     let targets = common::garner_shim_targets(&m);
     let families = Simulation::families(&m, &targets, false).unwrap();

@@ -4,7 +4,7 @@
 use model_tool::kinematics::{ConstraintSolver, Frames};
 use model_tool::muscle::Unit;
 use model_tool::path::MusclePaths;
-use model_tool::report::simulation::Simulation;
+use model_tool::simulation::Simulation;
 
 mod common;
 

@@ -12,7 +12,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    match model_tool::import::shoulder::shoulder_girdle(&das3) {
+    match model_tool::default_model::shoulder_girdle(&das3) {
         Ok(text) => match model_tool::output::write_atomic(
             &root.join("models/shoulder_girdle.xml"),
             text.as_bytes(),

@@ -20,7 +20,7 @@ use model_tool::kinematics::{Chains, ConstraintSolver, Frames};
 use model_tool::model::{CylinderObstacle, Model, Muscle, Obstacle, ObstacleFrame, body_fixed_xyz};
 use model_tool::path::clearance::dip;
 use model_tool::path::{Placement, evaluate};
-use model_tool::report::simulation::Simulation;
+use model_tool::simulation::Simulation;
 use nalgebra::Vector3;
 
 const CLEAR: f64 = 0.0005;

@@ -30,7 +30,7 @@ fn the_default_pose_is_solved_onto_the_ellipsoid() {
 fn the_jacobian_equals_central_differences() {
     let m = model_file("tests/fixtures/girdle.xml");
     let solver = ConstraintSolver::new(&m).unwrap();
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let mut frames = Frames::new(&m);
     for _ in 0..20 {
         let q: Vec<f64> = solver
@@ -66,7 +66,7 @@ fn poses_around_the_default_solve_to_tolerance_and_independently_of_the_start() 
     let m = model_file("tests/fixtures/girdle.xml");
     let solver = ConstraintSolver::new(&m).unwrap();
     let mut frames = Frames::new(&m);
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let mut solved = 0;
     for _ in 0..50 {
         let mut q = solver.default_pose.clone();

@@ -17,7 +17,7 @@ fn root(rel: &str) -> std::path::PathBuf {
 #[test]
 fn the_recipe_regenerates_the_committed_model_byte_for_byte() {
     let das3 = std::fs::read_to_string(root("models/sources/das4_v4.osim")).unwrap();
-    let generated = model_tool::import::shoulder::shoulder_girdle(&das3).unwrap();
+    let generated = model_tool::default_model::shoulder_girdle(&das3).unwrap();
     let committed = std::fs::read_to_string(root(MODEL)).unwrap();
     assert!(
         generated == committed,
@@ -151,7 +151,7 @@ fn lengths_at_the_default_pose_agree_in_scale_with_the_thesis() {
 fn moment_arms_equal_central_differences_on_the_default_model() {
     let m = model_file(MODEL);
     let solver = ConstraintSolver::new(&m).unwrap();
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     let mut worst: f64 = 0.0;
     for _ in 0..15 {
         let q: Vec<f64> = solver

@@ -11,7 +11,7 @@ mod common;
 use common::{python, root, tool};
 use model_tool::export::osim::{MuscleClass, Options, Wrap, export};
 use model_tool::model::Model;
-use model_tool::report::simulation::Simulation;
+use model_tool::simulation::Simulation;
 use std::path::Path;
 use std::process::Command;
 

@@ -7,7 +7,7 @@ mod common;
 
 use model_tool::fit::{Fit, Options, fit};
 use model_tool::model::Model;
-use model_tool::report::simulation::{Simulation, error_pct};
+use model_tool::simulation::{Simulation, error_pct};
 
 fn run(m: &Model, fitted: &[usize]) -> Fit {
     let t = common::garner_shim_targets(m);

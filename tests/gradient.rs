@@ -159,7 +159,7 @@ fn the_slide_predicts_how_fibre_lengths_move_with_other_muscles_parameters() {
 #[test]
 fn the_table_scanned_maximum_is_the_exact_one() {
     use model_tool::exercise::ForceTables;
-    use model_tool::report::simulation::Simulation;
+    use model_tool::simulation::Simulation;
     let m = common::model_file("models/shoulder_girdle.xml");
     let families = Simulation::families(&m, &targets(&m), false).unwrap();
     let tables = ForceTables::new(&m, &ForceTables::ranges(&m, &families)).unwrap();
@@ -187,7 +187,7 @@ fn the_table_scanned_maximum_is_the_exact_one() {
 fn the_fit_residuals_jacobian_equals_central_differences() {
     use model_tool::exercise::{ExerciseResult, ForceTables};
     use model_tool::fit::objective::{residuals, set, values, variables};
-    use model_tool::report::simulation::Simulation;
+    use model_tool::simulation::Simulation;
     let m = common::model_file("models/shoulder_girdle.xml");
     let families = Simulation::families(&m, &targets(&m), false).unwrap();
     let ranges = ForceTables::ranges(&m, &families);

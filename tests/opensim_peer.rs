@@ -22,7 +22,7 @@ fn opensim(python: &Path, model: &Model, poses: &[Vec<f64>], tag: &str) -> Vec<V
 }
 
 fn random_poses(model: &Model, n: usize, spread: f64, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     (0..n)
         .map(|_| {
             model

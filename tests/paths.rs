@@ -238,7 +238,7 @@ fn moment_arms_equal_central_differences() {
     }
     // The fixture has every obstacle type on a 9-coordinate chain.
     let m = model_file("tests/fixtures/girdle.xml");
-    let mut rng = Rng(0x5eed);
+    let mut rng = Rng::new(0x5eed);
     for _ in 0..40 {
         let q: Vec<f64> = m
             .coordinates

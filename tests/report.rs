@@ -7,7 +7,7 @@ mod common;
 
 use common::tool;
 use model_tool::report::html::{Scenario, report};
-use model_tool::report::simulation::Simulation;
+use model_tool::simulation::Simulation;
 use std::process::Command;
 
 /// Reads every event of `text` as XML; the first error, if any.

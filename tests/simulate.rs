@@ -9,7 +9,8 @@ use model_tool::exercise::Simulator;
 use model_tool::exercise::posture::Posture;
 use model_tool::format::targets::{Target, read_targets};
 use model_tool::kinematics::Frames;
-use model_tool::report::simulation::{Simulation, error_pct, to_json_value, to_tables};
+use model_tool::report::simulation::{to_json_value, to_tables};
+use model_tool::simulation::{Simulation, error_pct};
 use std::sync::OnceLock;
 
 fn targets(m: &model_tool::model::Model) -> Vec<Target> {

@@ -1,6 +1,6 @@
 use super::EXIT_USAGE;
 use model_tool::report::html::{Scenario, report};
-use model_tool::report::simulation::Simulation;
+use model_tool::simulation::Simulation;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

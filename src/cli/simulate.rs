@@ -1,5 +1,6 @@
 use model_tool::format::targets::read_targets;
-use model_tool::report::simulation::{Simulation, to_csv, to_json, to_poses_csv, to_tables};
+use model_tool::report::simulation::{to_csv, to_json, to_poses_csv, to_tables};
+use model_tool::simulation::Simulation;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -19,13 +19,14 @@ use super::posture::{Posture, PostureError};
 use super::slide::{self, Slide};
 use super::{
     Activation, ExerciseError, ExerciseResult, Family, Geometry, MuscleInExercise,
-    REFINE_TOLERANCE, RIVAL_SEPARATION, RIVAL_SHARE, Rival, Simulator, brent,
+    REFINE_TOLERANCE, RIVAL_SEPARATION, RIVAL_SHARE, Rival, Simulator,
 };
 use crate::kinematics::Frames;
 use crate::kinematics::angles::measured;
 use crate::model::Model;
 use crate::muscle::Unit;
 use crate::muscle::table::ForceTable;
+use crate::numeric::brent;
 
 /// Refined maxima within this share of the best refined one are solved exactly: the rivals'
 /// window and a margin for the force tables' error.

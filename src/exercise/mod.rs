@@ -2,7 +2,6 @@
 //! meet the protocol and the target angles, the activations from the gains' signs, and the
 //! exercise force (design §4.6).
 
-mod brent;
 mod contact;
 pub mod family;
 pub mod gradient;

@@ -20,9 +20,12 @@
 
 use crate::format::write::format_number;
 use crate::kinematics::{ConstraintSolver, Frames};
-use crate::model::{CylinderObstacle, Model, Obstacle, ObstacleFrame};
+use crate::model::{
+    CylinderObstacle, Model, Obstacle, ObstacleFrame, combined_inertia, xyz_angles,
+};
 use crate::path::Placement;
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use crate::path::segment::nearest_to_origin;
+use nalgebra::{Rotation3, Vector3};
 use std::fmt::Write;
 
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -118,15 +121,6 @@ fn surfaces<'a>(obstacle: &'a Obstacle) -> Vec<Surface<'a>> {
 /// infinite for wrapping... except OpenSim's WrapCylinder, which this bounds).
 const DEFAULT_LENGTH: f64 = 0.3;
 
-/// Body-fixed X-Y-Z angles of a rotation (the inverse of `model::body_fixed_xyz`).
-pub fn xyz_angles(r: &Rotation3<f64>) -> [f64; 3] {
-    let m = r.matrix();
-    let b = m[(0, 2)].clamp(-1.0, 1.0).asin();
-    let a = (-m[(1, 2)]).atan2(m[(2, 2)]);
-    let c = (-m[(0, 1)]).atan2(m[(0, 0)]);
-    [a, b, c]
-}
-
 fn v3(v: &Vector3<f64>) -> String {
     format!(
         "{} {} {}",
@@ -141,29 +135,6 @@ fn esc(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
-}
-
-/// The body's mass, mass centre and inertia (about the mass centre, matrix elements) with its
-/// point masses included.
-pub fn combined_inertia(model: &Model, body: usize) -> (f64, Vector3<f64>, Matrix3<f64>) {
-    let b = &model.bodies[body];
-    let mass: f64 = b.mass + b.point_masses.iter().map(|p| p.mass).sum::<f64>();
-    if b.point_masses.is_empty() || mass == 0.0 {
-        return (b.mass, b.mass_center, b.inertia);
-    }
-    let com = (b.mass * b.mass_center
-        + b.point_masses
-            .iter()
-            .map(|p| p.mass * p.location)
-            .sum::<Vector3<f64>>())
-        / mass;
-    let shift =
-        |m: f64, d: Vector3<f64>| m * (d.norm_squared() * Matrix3::identity() - d * d.transpose());
-    let mut inertia = b.inertia + shift(b.mass, b.mass_center - com);
-    for p in &b.point_masses {
-        inertia += shift(p.mass, p.location - com);
-    }
-    (mass, com, inertia)
 }
 
 /// The OpenSim path of a body: `/ground` for the ground, `/bodyset/<name>` otherwise.
@@ -401,7 +372,7 @@ pub fn export(model: &Model, options: &Options) -> Result<Osim, OsimError> {
         if i == model.ground {
             continue;
         }
-        let (m, c, inertia) = combined_inertia(model, i);
+        let (m, c, inertia) = combined_inertia(&model.bodies[i]);
         let six = [
             inertia[(0, 0)],
             inertia[(1, 1)],
@@ -706,10 +677,7 @@ fn surface_hint(model: &Model, frames: &Frames, muscle: usize, surface: &Surface
     if let Some(p) = contact_point(&points, surface) {
         return p;
     }
-    let (a, b) = (points[0], points[points.len() - 1]);
-    let d = b - a;
-    let t = (-a.dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
-    let mut near = a + t * d;
+    let mut near = nearest_to_origin(&points[0], &points[points.len() - 1]);
     if surface.cylinder.is_some() {
         near.z = 0.0;
     }
@@ -760,28 +728,5 @@ fn classic_quadrant(
         "all"
     } else {
         quadrant(&surface_hint(model, frames, muscle, surface))
-    }
-}
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::model::body_fixed_xyz;
-
-    #[test]
-    fn angles_round_trip() {
-        for a in [
-            [0.0, 0.0, 0.0],
-            [0.3, -0.2, 1.1],
-            [2.4193, -1.4218, 0.9781],
-            [-1.0, 0.5, -2.5],
-        ] {
-            let back = xyz_angles(&body_fixed_xyz(a));
-            let r1 = body_fixed_xyz(a);
-            let r2 = body_fixed_xyz(back);
-            assert!(
-                (r1.matrix() - r2.matrix()).norm() < 1e-12,
-                "{a:?} -> {back:?}"
-            );
-        }
     }
 }

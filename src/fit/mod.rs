@@ -10,19 +10,17 @@
 //! exercise's winning posture switches between local maxima of its family, and a local solver
 //! stalls at them; the kicks get it past (docs/fit.md has the figures).
 
-pub mod bounded_lm;
 pub mod objective;
-pub mod random;
 pub mod rescale;
 pub mod selection;
 
 use crate::exercise::{ExerciseResult, ForceTables, Simulator};
 use crate::format::targets::Target;
 use crate::model::Model;
-use crate::report::simulation::{Simulation, SimulationError};
-use bounded_lm::{Outcome, Settings, minimize};
+use crate::numeric::bounded_lm::{Outcome, Settings, minimize};
+use crate::numeric::random::XorShift;
+use crate::simulation::{Simulation, SimulationError};
 use objective::{Kind, Variable, residuals, set, values, variables};
-use random::XorShift;
 use rescale::{Rescaling, Start, ratios, start_values};
 
 /// The polish's iteration budget, in multiples of a run's (seed 4's all-12 polish needs 1277).

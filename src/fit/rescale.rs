@@ -10,7 +10,7 @@
 use super::objective::Variable;
 use crate::format::reference_lengths::ReferenceLength;
 use crate::model::Model;
-use crate::report::simulation::Simulation;
+use crate::simulation::Simulation;
 
 /// The start a fit's first run takes.
 #[derive(Clone, Debug, Default, PartialEq)]

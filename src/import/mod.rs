@@ -1,4 +1,3 @@
 //! Reading other tools' model files into the model-tool format.
 
 pub mod osim;
-pub mod shoulder;

@@ -11,6 +11,7 @@ use crate::format::spanned::{At, Spanned};
 use crate::format::value::{Value, parse_number};
 use crate::format::xml::{self, Element};
 use crate::model::DEFAULT_MAX_STRESS;
+use crate::path::segment::nearest_to_origin;
 
 /// How to import.
 #[derive(Clone, Debug, Default)]
@@ -790,18 +791,11 @@ pub(crate) fn settle_obstacles(doc: &mut Document, quadrants: &Quadrants, diags:
             .collect();
         // The segment nearest the obstacle's centre (or axis).
         let distance = |a: &nalgebra::Vector3<f64>, b: &nalgebra::Vector3<f64>| {
-            let (a, b) = if cylinder {
-                (a.xy().push(0.0), b.xy().push(0.0))
+            if cylinder {
+                nearest_to_origin(&a.xy(), &b.xy()).norm()
             } else {
-                (*a, *b)
-            };
-            let d = b - a;
-            let t = if d.norm_squared() > 0.0 {
-                (-a.dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            (a + t * d).norm()
+                nearest_to_origin(a, b).norm()
+            }
         };
         let k = (0..local.len() - 1)
             .min_by(|&i, &j| {
@@ -839,38 +833,10 @@ pub(crate) fn settle_obstacles(doc: &mut Document, quadrants: &Quadrants, diags:
                 "-y" => Some(nalgebra::Vector2::new(0.0, -1.0)),
                 _ => None,
             };
-            c.wrap = Spanned::new(sense_toward(&local[k], &local[k + 1], side), c.wrap.span);
+            c.wrap = Spanned::new(
+                crate::path::cylinder::sense_toward(&local[k], &local[k + 1], side),
+                c.wrap.span,
+            );
         }
-    }
-}
-
-/// The wrap sense that takes a path from `p` to `s` (cylinder frame) round the cylinder's axis
-/// on `side` (a direction in the cross-section), or on the side the straight line passes.
-pub fn sense_toward(
-    p: &nalgebra::Vector3<f64>,
-    s: &nalgebra::Vector3<f64>,
-    side: Option<nalgebra::Vector2<f64>>,
-) -> WrapSense {
-    let d = (s - p).xy();
-    let side = side.unwrap_or_else(|| {
-        let dd = d.norm_squared();
-        let t = if dd > 0.0 {
-            (-p.xy().dot(&d) / dd).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let near = p.xy() + t * d;
-        if near.norm() > 0.0 {
-            near.normalize()
-        } else {
-            nalgebra::Vector2::new(0.0, 1.0)
-        }
-    });
-    // Passing the axis on `side` while travelling along d is counter-clockwise about z (right)
-    // when side × d > 0, as r × v for a turn about the origin.
-    if side.x * d.y - side.y * d.x > 0.0 {
-        WrapSense::Right
-    } else {
-        WrapSense::Left
     }
 }

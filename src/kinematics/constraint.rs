@@ -7,13 +7,10 @@
 //! no in-range solution is an error naming the constraint, the pose and the residual.
 
 use super::forward::{Chains, Frames};
-use crate::model::{CoordinateIndex, Model};
+use crate::model::{CoordinateIndex, MAX_DEPENDENT, Model};
 use nalgebra::Vector3;
 use std::fmt;
 
-/// Most dependent coordinates a model may have (all constraints together); the solve works on
-/// stack arrays of this size. `model::compile` enforces it.
-pub const MAX_DEPENDENT: usize = 8;
 /// Largest residual accepted, dimensionless (|u|² − 1; about 1e-13 m on a 0.1 m ellipsoid).
 pub const TOLERANCE: f64 = 1e-12;
 /// Largest Newton step in any dependent coordinate, rad.

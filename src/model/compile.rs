@@ -185,12 +185,12 @@ impl Compiler {
             .flatten()
             .map(|c| c.dependent.len())
             .sum();
-        if dependent > crate::kinematics::constraint::MAX_DEPENDENT {
+        if dependent > super::MAX_DEPENDENT {
             self.d.error(
                 d.at.0,
                 format!(
                     "the constraints have {dependent} dependent coordinates; at most {} are supported",
-                    crate::kinematics::constraint::MAX_DEPENDENT
+                    super::MAX_DEPENDENT
                 ),
             );
         }

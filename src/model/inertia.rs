@@ -1,6 +1,7 @@
 //! Physical admissibility of an inertia tensor.
 
-use nalgebra::{Matrix3, SymmetricEigen};
+use super::Body;
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 /// The inertia matrix from OpenSim's order `xx yy zz xy xz yz`.
 pub fn inertia_matrix(i: [f64; 6]) -> Matrix3<f64> {
@@ -36,6 +37,28 @@ pub fn check_inertia(i: [f64; 6]) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// The body's mass, mass centre and inertia (about the mass centre, matrix elements) with its
+/// point masses included (the parallel-axis theorem).
+pub fn combined_inertia(b: &Body) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    let mass: f64 = b.mass + b.point_masses.iter().map(|p| p.mass).sum::<f64>();
+    if b.point_masses.is_empty() || mass == 0.0 {
+        return (b.mass, b.mass_center, b.inertia);
+    }
+    let com = (b.mass * b.mass_center
+        + b.point_masses
+            .iter()
+            .map(|p| p.mass * p.location)
+            .sum::<Vector3<f64>>())
+        / mass;
+    let shift =
+        |m: f64, d: Vector3<f64>| m * (d.norm_squared() * Matrix3::identity() - d * d.transpose());
+    let mut inertia = b.inertia + shift(b.mass, b.mass_center - com);
+    for p in &b.point_masses {
+        inertia += shift(p.mass, p.location - com);
+    }
+    (mass, com, inertia)
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@ mod compile;
 mod inertia;
 
 pub use compile::compile;
-pub use inertia::check_inertia;
+pub use inertia::{check_inertia, combined_inertia};
 
 use crate::format::document::{CurveSet, Effort, TendonModel};
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
@@ -15,6 +15,9 @@ use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 pub const DEFAULT_MAX_STRESS: f64 = 330_000.0;
 /// Default tendon strain at Fom for the `thesis` linear tendon (`thesis/CHECKS.md` §5).
 pub const DEFAULT_TENDON_STRAIN_AT_FOM: f64 = 0.0335;
+/// Most dependent coordinates a model may have (all constraints together): a rule of the model
+/// that `compile` enforces, so the constraint solve can work on stack arrays of this size.
+pub const MAX_DEPENDENT: usize = 8;
 /// Default gravity, m/s², ground frame (Y up).
 pub const DEFAULT_GRAVITY: [f64; 3] = [0.0, -9.80665, 0.0];
 
@@ -298,4 +301,36 @@ pub fn body_fixed_xyz(angles: [f64; 3]) -> Rotation3<f64> {
     Rotation3::from_axis_angle(&Vector3::x_axis(), angles[0])
         * Rotation3::from_axis_angle(&Vector3::y_axis(), angles[1])
         * Rotation3::from_axis_angle(&Vector3::z_axis(), angles[2])
+}
+
+/// Body-fixed X-Y-Z angles of a rotation (the inverse of [`body_fixed_xyz`]).
+pub fn xyz_angles(r: &Rotation3<f64>) -> [f64; 3] {
+    let m = r.matrix();
+    let b = m[(0, 2)].clamp(-1.0, 1.0).asin();
+    let a = (-m[(1, 2)]).atan2(m[(2, 2)]);
+    let c = (-m[(0, 1)]).atan2(m[(0, 0)]);
+    [a, b, c]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn xyz_angles_invert_body_fixed_xyz() {
+        for a in [
+            [0.0, 0.0, 0.0],
+            [0.3, -0.2, 1.1],
+            [2.4193, -1.4218, 0.9781],
+            [-1.0, 0.5, -2.5],
+        ] {
+            let back = xyz_angles(&body_fixed_xyz(a));
+            let r1 = body_fixed_xyz(a);
+            let r2 = body_fixed_xyz(back);
+            assert!(
+                (r1.matrix() - r2.matrix()).norm() < 1e-12,
+                "{a:?} -> {back:?}"
+            );
+        }
+    }
 }

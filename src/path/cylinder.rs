@@ -9,6 +9,7 @@
 //! arc shrinks to zero (the straight line then just clears the cylinder on that side): length and
 //! moment arms are continuous through contact and lift-off.
 
+use crate::format::document::WrapSense;
 use nalgebra::{Vector2, Vector3};
 use std::f64::consts::{PI, TAU};
 
@@ -116,6 +117,27 @@ impl CylinderWrap {
     /// Arc angle, rad.
     pub fn delta(&self) -> f64 {
         self.planar.delta
+    }
+}
+
+/// The wrap sense that takes a path from `p` to `s` (cylinder frame) round the cylinder's axis
+/// on `side` (a direction in the cross-section), or on the side the straight line passes.
+pub fn sense_toward(p: &Vector3<f64>, s: &Vector3<f64>, side: Option<Vector2<f64>>) -> WrapSense {
+    let d = (s - p).xy();
+    let side = side.unwrap_or_else(|| {
+        let near = super::segment::nearest_to_origin(&p.xy(), &s.xy());
+        if near.norm() > 0.0 {
+            near.normalize()
+        } else {
+            Vector2::new(0.0, 1.0)
+        }
+    });
+    // Passing the axis on `side` while travelling along d is counter-clockwise about z (right)
+    // when side × d > 0, as r × v for a turn about the origin.
+    if side.x * d.y - side.y * d.x > 0.0 {
+        WrapSense::Right
+    } else {
+        WrapSense::Left
     }
 }
 

@@ -12,6 +12,7 @@
 pub mod clearance;
 pub mod cylinder;
 pub mod double_cylinder;
+pub mod segment;
 pub mod sphere;
 pub mod stub;
 

@@ -8,7 +8,7 @@ use crate::exercise::{Activation, ExerciseResult};
 use crate::kinematics::Frames;
 use crate::model::{Model, Obstacle};
 use crate::path::MusclePaths;
-use crate::report::simulation::Simulation;
+use crate::simulation::Simulation;
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use plotters::prelude::*;
 use serde::Serialize;

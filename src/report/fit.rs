@@ -2,11 +2,11 @@
 //! and the tables (the thesis's Tables 5–10 for the run, initial beside fitted, then the fitted
 //! model's simulate tables).
 
-use super::simulation::{Simulation, error_pct};
 use crate::fit::Fit;
 use crate::fit::objective::{Kind, variables};
 use crate::fit::rescale::Rescaling;
 use crate::model::Model;
+use crate::simulation::{Simulation, error_pct};
 use std::fmt::Write;
 
 /// Whether variable value `x` sits on one of its bounds.

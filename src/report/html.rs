@@ -2,8 +2,9 @@
 //! the thesis-format tables, self-contained (no scripts, fonts or anything else from a network).
 
 use super::figures::{ForceFigure, MuscleFigure, View, model_view};
-use super::simulation::{Simulation, to_tables};
+use super::simulation::to_tables;
 use crate::model::Model;
+use crate::simulation::Simulation;
 use serde::Serialize;
 use std::fmt::Write;
 

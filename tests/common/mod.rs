@@ -69,20 +69,9 @@ pub fn fd_moment_arm(model: &Model, q: &[f64], i: usize, j: usize, h: f64) -> f6
     -(evaluate(model, &a).0[i] - evaluate(model, &b).0[i]) / (2.0 * h)
 }
 
-/// A small deterministic generator (xorshift64*), so the tests need no crate and repeat.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
+/// The library's seeded generator, for random poses that repeat.
+#[allow(unused_imports)]
+pub use model_tool::numeric::random::XorShift as Rng;
 
 /// The Garner & Shim targets of `models/targets/garner_shim_male.csv`, for `m`'s protocols.
 pub fn garner_shim_targets(m: &Model) -> Vec<model_tool::format::targets::Target> {

@@ -7,11 +7,12 @@
 // DAS3 numbers such as 0.5236 or 0.4342 are data, not approximations of π/6 or log10(e).
 #![allow(clippy::approx_constant)]
 
-use super::osim::{ImportOptions, import_osim, sense_toward};
 use crate::diagnostic::Diagnostics;
 use crate::format::document::*;
 use crate::format::spanned::{At, Spanned};
+use crate::import::osim::{ImportOptions, import_osim};
 use crate::model::DEFAULT_MAX_STRESS;
+use crate::path::cylinder::sense_toward;
 
 fn s<T>(v: T) -> Spanned<T> {
     Spanned::bare(v)

@@ -1,5 +1,5 @@
-//! The fit's random kicks: Marsaglia's xorshift64 with a fixed seed, so that a fit is
-//! reproducible from its `--seed` alone (no dependence on a crate's generator across versions).
+//! Marsaglia's xorshift64 with a fixed seed: the fit's random kicks and the tests' random poses,
+//! reproducible from the seed alone (no dependence on a crate's generator across versions).
 
 #[derive(Clone, Debug)]
 pub struct XorShift(u64);
@@ -32,6 +32,11 @@ impl XorShift {
     /// Uniform in [−1, 1).
     pub fn symmetric(&mut self) -> f64 {
         2.0 * self.uniform() - 1.0
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
     }
 }
 
