@@ -1,4 +1,4 @@
-//! The all-12 fit of the default model (issue 6 target: ≤ 2 s wall on one core): the default
+//! The all-12 fit of the default model (target: ≤ 2 s wall on one core): the default
 //! fit (the first solver run and its restarts), and the first run alone.
 
 mod common;

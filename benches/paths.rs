@@ -1,6 +1,6 @@
-//! Muscle paths and the constraint solve at one pose (issue targets: all lengths and moment arms
-//! of a 19-muscle model ≤ 5 µs; constraint solve ≤ 2 µs). OpenSim 4.6 on this machine: 85–101 µs
-//! for 19 lengths, 3.7–4.1 ms for the 171 moment arms (shared/reference/opensim/NOTES.md §5).
+//! Muscle paths and the constraint solve at one pose (targets: all lengths and moment arms of a
+//! 19-muscle model ≤ 5 µs; constraint solve ≤ 2 µs). OpenSim 4.6, measured on the same kind of
+//! 2-core machine: 85–101 µs for 19 lengths, 3.7–4.1 ms for the 171 moment arms (docs/paths.md).
 //!
 //! Two 19-muscle models: the default shoulder model (straight lines, single and double
 //! cylinders), and the test fixture's four muscles (cylinder, sphere after a via point, double

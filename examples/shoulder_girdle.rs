@@ -1,5 +1,5 @@
 //! Regenerates `models/shoulder_girdle.xml` from `models/sources/das4_v4.osim` (the recipe is
-//! `src/import/shoulder.rs`). Run from the project root: `cargo run --example shoulder_girdle`.
+//! `src/default_model.rs`). Run from the project root: `cargo run --example shoulder_girdle`.
 
 use std::process::ExitCode;
 

@@ -4,6 +4,7 @@
 
 use crate::exercise::{ExerciseError, ExerciseResult, Family, Simulator};
 use crate::format::targets::Target;
+use crate::kinematics::ConstraintError;
 use crate::model::Model;
 
 /// The result of simulating every target.
@@ -33,8 +34,7 @@ impl Simulation {
         targets: &[Target],
         gravity: bool,
     ) -> Result<Vec<Family>, SimulationError> {
-        let sim = Simulator::new(model, gravity)
-            .map_err(|e| SimulationError::DefaultPose(e.to_string()))?;
+        let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
         Ok(targets
             .iter()
             .map(|t| sim.family(t))
@@ -49,8 +49,7 @@ impl Simulation {
         families: &[Family],
         gravity: bool,
     ) -> Result<Simulation, SimulationError> {
-        let sim = Simulator::new(model, gravity)
-            .map_err(|e| SimulationError::DefaultPose(e.to_string()))?;
+        let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
         let exercises = families
             .iter()
             .map(|f| sim.maximum(f))
@@ -75,7 +74,7 @@ impl Simulation {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimulationError {
     #[error("the model's default pose: {0}")]
-    DefaultPose(String),
+    DefaultPose(ConstraintError),
     #[error(transparent)]
     Exercise(#[from] ExerciseError),
 }

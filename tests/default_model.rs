@@ -3,16 +3,12 @@
 
 mod common;
 
-use common::{Rng, evaluate, fd_moment_arm, model_file};
+use common::{Rng, evaluate, model_file, root};
 use model_tool::kinematics::{ConstraintSolver, Frames};
 use model_tool::path::MusclePaths;
 use std::collections::BTreeMap;
 
 const MODEL: &str = "models/shoulder_girdle.xml";
-
-fn root(rel: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
 
 #[test]
 fn the_recipe_regenerates_the_committed_model_byte_for_byte() {
@@ -47,7 +43,7 @@ fn it_validates_cleanly() {
 
 #[test]
 fn fom_from_the_volumes_reproduces_table_8() {
-    // Table 8 'Intl' (shared/thesis/table8_fom.csv), N, printed to 0.1 N.
+    // The thesis's Table 8 'Intl' (tests/data/thesis/table8_fom.csv), N, printed to 0.1 N.
     let table8 = [
         144.0, 268.1, 132.1, 277.5, 206.0, 119.3, 114.0, 409.2, 124.8, 221.5, 136.5, 81.9, 160.6,
         342.5, 484.4, 367.8, 173.4, 173.9, 125.5,
@@ -68,7 +64,7 @@ fn the_default_pose_is_das3_rest_projected_onto_the_ellipsoid() {
     let m = model_file(MODEL);
     let solver = ConstraintSolver::new(&m).unwrap();
     let q = |name: &str| solver.default_pose[m.coordinate_index(name).unwrap()];
-    // Design §5: AC_z ≈ −0.4568, AC_x ≈ −0.3111 with those two dependent.
+    // docs/model.md: AC_z ≈ −0.4568, AC_x ≈ −0.3111 with those two dependent.
     assert!(
         (q("ac_lateral_rotation") + 0.4568).abs() < 5e-5,
         "{}",
@@ -142,7 +138,7 @@ fn lengths_at_the_default_pose_agree_in_scale_with_the_thesis() {
             muscle.name, paths.lengths[i], mean, ratio
         ));
     }
-    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+    common::with_snapshots("", || {
         insta::assert_snapshot!("default_model_lengths", table);
     });
 }
@@ -159,21 +155,7 @@ fn moment_arms_equal_central_differences_on_the_default_model() {
             .iter()
             .map(|v| v + rng.range(-0.2, 0.2))
             .collect();
-        let (_, ma, paths) = evaluate(&m, &q);
-        for (i, row) in ma.iter().enumerate() {
-            if paths.flags[i].inside_obstacle {
-                continue;
-            }
-            for (j, analytic) in row.iter().enumerate() {
-                let fd = fd_moment_arm(&m, &q, i, j, 1e-6);
-                worst = worst.max((analytic - fd).abs());
-                assert!(
-                    (analytic - fd).abs() <= 1e-6,
-                    "{} coordinate {j}: {analytic} vs {fd}",
-                    m.muscles[i].name
-                );
-            }
-        }
+        worst = worst.max(common::assert_moment_arms_match_central_differences(&m, &q));
     }
     println!("default model: worst |analytic - central difference| = {worst:.2e} m");
 }

@@ -211,7 +211,7 @@ fn a_contact_force_applied_in_place_of_its_constraint_gives_the_same_motion() {
         let app = Apparatus::new(&m, &solver, &frames, &chains, protocol).unwrap();
         let (qdd, _) = app.solve(&tau);
         let forces = app.contact_forces(&norms, &tau);
-        // The same KKT system written out here (design §4.5): contact rows, held coordinates,
+        // The same KKT system written out here (docs/method.md §5): contact rows, held coordinates,
         // the apparatus point along the humeral axis, the humerus's spin.
         let contact_rows = solver.residuals_and_jacobian(&m, &frames).1;
         let mut other: Vec<Vec<f64>> = Vec::new();

@@ -15,13 +15,13 @@ use model_tool::simulation::Simulation;
 use std::path::Path;
 use std::process::Command;
 
-fn scratch(name: &str) -> std::path::PathBuf {
-    common::scratch_dir(&format!("export-{name}"))
+fn test_dir(name: &str) -> std::path::PathBuf {
+    common::test_dir(&format!("export-{name}"))
 }
 
 #[test]
 fn the_csv_export_of_the_default_model() {
-    let dir = scratch("csv");
+    let dir = test_dir("csv");
     let out = dir.join("muscles.csv");
     let r = tool(&[
         "export",
@@ -46,7 +46,7 @@ fn the_csv_export_of_the_default_model() {
         );
         assert!((fom - 330e3 * volume / lom).abs() <= 1e-9 * fom, "{row}");
     }
-    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+    common::with_snapshots("", || {
         insta::assert_snapshot!("export_default_csv", text);
     });
 }
@@ -61,7 +61,7 @@ fn the_json_export_validates_against_the_schema_and_reads_back() {
         "models/shoulder_girdle.xml",
         "models/examples/arm_cylinder.xml",
     ] {
-        let dir = scratch("json");
+        let dir = test_dir("json");
         let out = dir.join("model.json");
         let r = tool(&["export", model, "--to", "json", "-o", out.to_str().unwrap()]);
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
@@ -183,7 +183,7 @@ fn compare(model: &Model, options: Options, poses: &[Vec<f64>], tag: &str) -> Op
 /// of the default model, by up to 0.27 m: an OpenSim limitation with Scholz paths).
 ///
 /// Classic exports: the example's cylinder within 3.4e-5 m (the largest WrapCylinder error
-/// against the exact helix measured, reference/opensim/NOTES.md §1). The default model's
+/// against the exact helix, measured in OpenSim 4.6). The default model's
 /// wrapped paths are counted and reported (docs/export.md): WrapCylinder wraps some the other
 /// way or flips between two solutions within 1e-6 rad, and wraps a double cylinder one
 /// cylinder at a time.
@@ -233,7 +233,7 @@ fn osim_exports_load_in_opensim_and_match_our_paths() {
 
 #[test]
 fn an_osim_export_names_what_it_cannot_carry_on_stderr_and_in_the_file() {
-    let dir = scratch("warnings");
+    let dir = test_dir("warnings");
     let out = dir.join("girdle.osim");
     let r = tool(&[
         "export",
@@ -279,7 +279,7 @@ fn an_osim_export_names_what_it_cannot_carry_on_stderr_and_in_the_file() {
 /// and OpenSim reads our values back from the result.
 #[test]
 fn export_params_changes_only_the_mapped_muscles_numbers_and_opensim_reads_them() {
-    let dir = scratch("params");
+    let dir = test_dir("params");
     let map = dir.join("map.csv");
     std::fs::write(
         &map,

@@ -110,7 +110,7 @@ fn snapshot(name: &str, m: &Model, f: &Fit) {
     let head = tables.split("\nModel '").next().unwrap();
     let contact = tables.split("\nContact forces:").nth(1).unwrap();
     let text = format!("{head}\nContact forces:{contact}");
-    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+    common::with_snapshots("", || {
         insta::assert_snapshot!(name, text);
     });
 }

@@ -8,9 +8,9 @@ use common::{root, tool};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-/// A scratch directory holding a copy of the default model.
-fn scratch(name: &str) -> PathBuf {
-    let dir = common::scratch_dir(&format!("fit-{name}"));
+/// A fresh directory holding a copy of the default model.
+fn test_dir(name: &str) -> PathBuf {
+    let dir = common::test_dir(&format!("fit-{name}"));
     std::fs::copy(root("models/shoulder_girdle.xml"), dir.join("girdle.xml")).unwrap();
     dir
 }
@@ -21,7 +21,7 @@ const TARGETS: &str = "models/targets/garner_shim_male.csv";
 fn fitted() -> &'static (String, String, PathBuf) {
     static F: OnceLock<(String, String, PathBuf)> = OnceLock::new();
     F.get_or_init(|| {
-        let dir = scratch("main");
+        let dir = test_dir("main");
         let model = dir.join("girdle.xml");
         let out = tool(&["fit", model.to_str().unwrap(), TARGETS, "--format", "json"]);
         assert!(
@@ -112,7 +112,7 @@ fn simulate_on_the_written_model_reproduces_the_reported_forces() {
 #[test]
 fn the_same_fit_twice_gives_the_same_bytes() {
     let (json, text, _) = fitted();
-    let dir = scratch("again");
+    let dir = test_dir("again");
     let model = dir.join("girdle.xml");
     let out = tool(&["fit", model.to_str().unwrap(), TARGETS, "--format", "json"]);
     assert!(out.status.success());
@@ -127,7 +127,7 @@ fn the_same_fit_twice_gives_the_same_bytes() {
 
 #[test]
 fn bad_requests_write_nothing() {
-    let dir = scratch("bad");
+    let dir = test_dir("bad");
     let model = dir.join("girdle.xml");
     let m = model.to_str().unwrap();
     let out = tool(&["fit", m, TARGETS, "--exercises", "elev_*,prot_*"]);
@@ -176,10 +176,10 @@ fn bad_requests_write_nothing() {
     );
 }
 
-/// `fit` of a scratch copy of the default model with `options`, JSON on stdout and a report
-/// directory; it must succeed. (The scratch directory, the report directory, the output.)
+/// `fit` of a copy of the default model with `options`, JSON on stdout and a report
+/// directory; it must succeed. (The test directory, the report directory, the output.)
 fn fit_with_report(name: &str, options: &[&str]) -> (PathBuf, PathBuf, std::process::Output) {
-    let dir = scratch(name);
+    let dir = test_dir(name);
     let model = dir.join("girdle.xml");
     let report = dir.join("report");
     let mut args = vec!["fit", model.to_str().unwrap(), TARGETS];
@@ -317,7 +317,7 @@ fn the_rescaled_start_is_reported_beside_the_model_values() {
 
 #[test]
 fn an_unconverged_fit_writes_nothing_unless_allowed() {
-    let dir = scratch("unconverged");
+    let dir = test_dir("unconverged");
     let model = dir.join("girdle.xml");
     let m = model.to_str().unwrap();
     let args = [
@@ -344,7 +344,7 @@ fn an_unconverged_fit_writes_nothing_unless_allowed() {
 
 #[test]
 fn a_target_posture_the_model_cannot_reach_is_an_error() {
-    let dir = scratch("unreachable");
+    let dir = test_dir("unreachable");
     let model = dir.join("girdle.xml");
     let bad = dir.join("targets.csv");
     std::fs::write(

@@ -163,7 +163,7 @@ fn unsupported_parts_are_listed() {
         .iter()
         .map(|d| source.locate(d).to_string())
         .collect();
-    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+    common::with_snapshots("", || {
         insta::assert_snapshot!("import_unsupported_warnings", lines.join("\n"));
     });
     // What is supported came through and validates.
@@ -189,7 +189,7 @@ fn not_an_osim_file_is_an_error() {
     )
     .unwrap_err();
     assert!(err.items[0].message.contains("<OpenSimDocument>"));
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_model-tool"))
+    let out = common::tool_command()
         .args([
             "import",
             "models/examples/arm_cylinder.xml",

@@ -18,10 +18,10 @@ fn the_example_model_at_a_few_poses() {
         String::from_utf8_lossy(&out.stderr)
     );
     let csv = String::from_utf8(out.stdout).unwrap();
-    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+    common::with_snapshots("", || {
         insta::assert_snapshot!("inspect_arm_cylinder_csv", csv);
     });
-    // The exact-helix lengths (shared/reference/opensim/NOTES.md §1) are in the output.
+    // The exact-helix lengths (OpenSim 4.6's, tests/paths.rs) are in the output.
     for expected in ["0.44437546", "0.41961796", "0.40477778", "0.36095715"] {
         assert!(csv.contains(expected), "{expected} not in\n{csv}");
     }
@@ -95,8 +95,7 @@ fn the_default_pose_solves_the_constraint() {
     assert_eq!(v[0]["pose"], "default");
     assert!(v[0]["constraint_residual"].as_f64().unwrap() <= 1e-12);
     // Every coordinate listed: used as given, residual reported.
-    let dir = std::env::temp_dir().join(format!("model-tool-inspect-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::test_dir("inspect");
     let m = common::model_file("tests/fixtures/girdle.xml");
     let header: Vec<&str> = m.coordinates.iter().map(|c| c.name.as_str()).collect();
     let values: Vec<String> = m
@@ -161,12 +160,11 @@ fn a_bad_poses_file_gets_line_and_column_errors_and_no_output() {
     );
 }
 
-/// issue 4: `inspect` at the 12 postures `simulate` finds (handed over as a pose file) holds the
+/// `inspect` at the 12 postures `simulate` finds (handed over as a pose file) holds the
 /// contact and gives the lengths simulate used.
 #[test]
 fn inspect_at_the_simulated_postures_of_the_default_model() {
-    let dir = std::env::temp_dir().join(format!("model-tool-poses-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::test_dir("poses");
     let poses = dir.join("postures.csv");
     let out = tool(&[
         "simulate",

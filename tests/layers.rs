@@ -2,6 +2,8 @@
 //! Each `crate::<module>` a source file names (outside comments) is checked against the file's
 //! own layer, so a back-import fails here with the file and line that made it.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 /// The layers, lowest first; modules on one line share a layer.
@@ -119,7 +121,7 @@ fn violations(src: &Path) -> Vec<String> {
 
 #[test]
 fn every_module_imports_only_its_layer_and_those_below() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let src = common::root("src");
     let bad = violations(&src);
     assert!(bad.is_empty(), "back-imports:\n{}", bad.join("\n"));
 }
@@ -127,9 +129,8 @@ fn every_module_imports_only_its_layer_and_those_below() {
 #[test]
 fn a_planted_back_import_is_found() {
     // A copy of the tree with one lower module importing a higher one must fail the check.
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let dir = std::env::temp_dir().join(format!("model-tool-layers-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let src = common::root("src");
+    let dir = common::test_dir("layers");
     copy_tree(&src, &dir);
     let planted = dir.join("model/mod.rs");
     let text = std::fs::read_to_string(&planted).unwrap();
@@ -142,8 +143,7 @@ fn a_planted_back_import_is_found() {
 
 #[test]
 fn every_module_of_the_library_has_a_layer() {
-    let lib =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/lib.rs")).unwrap();
+    let lib = std::fs::read_to_string(common::root("src/lib.rs")).unwrap();
     for line in lib.lines() {
         if let Some(name) = line.strip_prefix("pub mod ") {
             let name = name.trim_end_matches(';');

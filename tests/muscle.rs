@@ -1,5 +1,7 @@
 //! Musculotendon units against the thesis's own numbers and against OpenSim's curves.
 
+mod common;
+
 use model_tool::format::document::CurveSet;
 use model_tool::muscle::{Curves, Unit};
 use std::collections::BTreeMap;
@@ -70,7 +72,8 @@ const THESIS: Curves = Curves {
 };
 
 /// The cells where the thesis's forces and fibre lengths disagree with each other
-/// (shared/thesis/CHECKS.md §6: the serratus bundles at pro_front in the optimised sets).
+/// (the serratus bundles at pro_front in the optimised sets: their Appendix A forces do not follow
+/// from their Appendix C fibre lengths through any one curve).
 const INCONSISTENT: [(&str, &str, &str); 4] = [
     ("full", "serants", "pro_front"),
     ("full", "serantm", "pro_front"),
@@ -173,7 +176,7 @@ fn appendix_a_forces_follow_from_appendix_c_lengths() {
     ));
     println!("{report}");
     assert!(rms <= 0.005, "rms {rms}");
-    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+    common::with_snapshots("", || {
         insta::assert_snapshot!("appendix_a_from_appendix_c", report);
     });
 }

@@ -139,20 +139,23 @@ fn compare_wrapped(m: &Model, poses: &[Vec<f64>], tag: &str) -> (usize, f64, f64
                 }
                 continue;
             }
-            // Elsewhere: collected, then held to 1e-8 plus OpenSim's own noise (below).
+            // Elsewhere, OpenSim's two estimates (computeMomentArm and the central difference of
+            // its own length) disagree by its cable solve's precision, `own`; ours must lie within
+            // 1e-8 + own of the nearer of them, entry by entry.
             for (j, (a, b)) in ma[i].iter().zip(&peer.moment_arms).enumerate() {
+                let fd = peer.central_differences[j];
+                let own = (b - fd).abs();
+                let off = (a - b).abs().min((a - fd).abs());
+                assert!(
+                    off <= 1e-8 + own,
+                    "{tag}: {} at pose {k}, coordinate {j}: ours {a}, computeMomentArm {b}, -dL/dq {fd}",
+                    m.muscles[i].name
+                );
                 worst_ma = worst_ma.max((a - b).abs());
-                worst_own = worst_own.max((b - peer.central_differences[j]).abs());
+                worst_own = worst_own.max(own);
             }
         }
     }
-    // OpenSim's two moment-arm estimates (computeMomentArm and the central difference of its
-    // own length) differ by up to `worst_own` on this model: its cable solve's precision. Ours
-    // must lie within 1e-8 of computeMomentArm plus that.
-    assert!(
-        worst_ma <= 1e-8 + worst_own,
-        "{tag}: moment arms differ by {worst_ma:.3e} m, more than 1e-8 + OpenSim's own {worst_own:.3e}"
-    );
     println!(
         "{tag}: {compared} wrapped paths compared, worst length difference {worst_l:.2e} m, moment arm vs computeMomentArm {worst_ma:.2e} m (computeMomentArm vs OpenSim's own -dL/dq up to {worst_own:.2e} m; sign flipped at {inconsistent})"
     );
@@ -216,11 +219,7 @@ fn thelen_equilibrium_matches_opensim() {
             .unwrap()
             .replace("      <Cylinder body=\"ground\" location=\"0 0 0\" radius=\"0.05\" length=\"0.3\" wrap=\"left\"/>\n", ""),
     );
-    let dir = std::env::temp_dir().join(format!(
-        "model-tool-peer-{}-equilibrium",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::test_dir("peer-equilibrium");
     let osim = dir.join("model.osim");
     std::fs::write(&osim, to_osim(&m).unwrap()).unwrap();
     let poses: Vec<f64> = (0..12).map(|k| -1.2 + 0.2 * k as f64).collect();

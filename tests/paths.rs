@@ -7,9 +7,9 @@ use common::{Rng, arm, evaluate, fd_moment_arm, model, model_file};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Values for OpenSim's wrap test geometry (origin (−0.2, −0.01, −0.03) on ground, insertion
-/// (0.2, 0, 0.03) on an arm pinned about z, r = 0.05), printed to 9 decimals in
-/// shared/reference/opensim/NOTES.md §1: the exact helix over +y (matched by OpenSim's
-/// Scholz2015 ContactCylinder to 2e-13) and Scholz2015 ContactSphere where it touches.
+/// (0.2, 0, 0.03) on an arm pinned about z, r = 0.05), from OpenSim 4.6 to 9 decimals: the exact
+/// helix over +y (OpenSim's Scholz2015 ContactCylinder, which matches it to 2e-13) and Scholz2015
+/// ContactSphere where it touches.
 const EXACT_HELIX: [(f64, f64); 4] = [
     (-0.5, 0.444375461),
     (0.0, 0.419617969),
@@ -245,22 +245,7 @@ fn moment_arms_equal_central_differences() {
             .iter()
             .map(|c| rng.range(c.min.max(-1.0), c.max.min(1.0)))
             .collect();
-        let (_, ma, paths) = evaluate(&m, &q);
-        for (i, row) in ma.iter().enumerate() {
-            if paths.flags[i].inside_obstacle {
-                continue;
-            }
-            for (j, analytic) in row.iter().enumerate() {
-                let fd = fd_moment_arm(&m, &q, i, j, 1e-6);
-                let err = (analytic - fd).abs();
-                worst = worst.max(err);
-                assert!(
-                    err <= 1e-6,
-                    "{} q={q:?} coordinate {j}: {analytic} vs {fd}",
-                    m.muscles[i].name
-                );
-            }
-        }
+        worst = worst.max(common::assert_moment_arms_match_central_differences(&m, &q));
     }
     println!("worst |analytic - central difference| = {worst:.2e} m");
 }
@@ -337,4 +322,38 @@ fn the_stub_sweep_crosses_the_seam_tangentially() {
         cylinder > 10 && cap > 10 && crossing >= 1,
         "cylinder {cylinder}, cap {cap}, crossing {crossing}"
     );
+}
+
+/// A stub crossing its seam, at a pose of the fixture where rounding used to move the seam point
+/// off both pieces (acos(r/d) for an end 1e-16 outside the surface gives 1e-8 rad): the length
+/// dipped by 8.6e-11 m at one value of a coordinate the path does not depend on.
+#[test]
+fn a_stub_crossing_has_no_rounding_dips() {
+    let m = model_file("tests/fixtures/girdle.xml");
+    let i = m.muscles.iter().position(|x| x.name == "pmjc").unwrap();
+    let q0 = [
+        -0.6339411756426636,
+        0.02239865334601382,
+        -0.4836986252000712,
+        0.9437658688181114,
+        -0.945640544636386,
+        -0.5739367178760215,
+        -0.5445625660379327,
+        0.42026590472126535,
+        -0.9880001043925426,
+    ];
+    let (l0, _, paths) = evaluate(&m, &q0);
+    assert!(paths.flags[i].in_contact);
+    for k in -10..=10 {
+        let mut q = q0.to_vec();
+        q[2] += k as f64 * 1e-7;
+        let (l, ma, _) = evaluate(&m, &q);
+        assert!(ma[i][2].abs() < 1e-15, "pmjc does not depend on q[2]");
+        assert!(
+            (l[i] - l0[i]).abs() < 1e-14,
+            "step {k}: {} vs {}",
+            l[i],
+            l0[i]
+        );
+    }
 }

@@ -25,7 +25,7 @@ fn xml_error(text: &str) -> Option<String> {
 
 #[test]
 fn the_report_is_self_contained_well_formed_and_renders() {
-    let dir = common::scratch_dir("report");
+    let dir = common::test_dir("report");
     let out = tool(&[
         "report",
         "models/shoulder_girdle.xml",
@@ -135,7 +135,7 @@ fn browser_renders(dir: &std::path::Path) {
 }
 
 #[test]
-fn the_figures_data() {
+fn the_figures_draw_the_simulations_values() {
     let m = common::model_file("models/shoulder_girdle.xml");
     let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
     let (files, data) = report(&[Scenario {
@@ -145,28 +145,49 @@ fn the_figures_data() {
     }])
     .unwrap();
     assert_eq!(files[0].0, "index.html");
-    // Rounded to 1e-4 for reading: the data are what the figures draw.
-    let mut json = serde_json::to_value(&data).unwrap();
-    fn round(v: &mut serde_json::Value) {
-        match v {
-            serde_json::Value::Number(n) => {
-                if let Some(x) = n.as_f64() {
-                    *v = serde_json::json!((x * 1e4).round() / 1e4);
-                }
+    // The forces figure: every exercise, measured and simulated, in the targets' order.
+    let names: Vec<&str> = s.exercises.iter().map(|e| e.exercise.as_str()).collect();
+    assert_eq!(data.forces.exercises, names);
+    assert_eq!(data.forces.simulated_n.len(), 1);
+    assert_eq!(data.forces.simulated_n[0].0, "initial");
+    for (k, e) in s.exercises.iter().enumerate() {
+        assert_eq!(data.forces.measured_n[k], e.target.force);
+        assert_eq!(data.forces.simulated_n[0].1[k], e.force);
+    }
+    // Spot values a reader can check against the thesis-format tables: elev_lo's measured force
+    // (Garner & Shim's 1331.5 N) and the simulated one of the initial model (Table 5's column).
+    assert_eq!(data.forces.measured_n[0], 1331.5);
+    assert!((data.forces.simulated_n[0].1[0] - 615.58).abs() < 0.01);
+    // The four muscle figures, each cell the simulation's value for that muscle and exercise.
+    let keys: Vec<&str> = data.muscles.iter().map(|(k, _)| k.as_str()).collect();
+    assert_eq!(
+        keys,
+        [
+            "initial_fibre",
+            "initial_tendon",
+            "initial_active",
+            "initial_passive"
+        ]
+    );
+    for (key, figure) in &data.muscles {
+        assert_eq!(figure.exercises, names);
+        assert_eq!(figure.muscles.len(), m.muscles.len());
+        for (i, muscle) in m.muscles.iter().enumerate() {
+            assert_eq!(figure.muscles[i], muscle.name);
+            for (k, e) in s.exercises.iter().enumerate() {
+                let state = &e.muscles[i].state;
+                let expected = match key.as_str() {
+                    "initial_fibre" => state.normalized_fiber_length,
+                    "initial_tendon" => state.tendon_length / muscle.tendon_slack_length.value,
+                    "initial_active" => state.active_force / muscle.max_isometric_force(),
+                    _ => state.passive_force / muscle.max_isometric_force(),
+                };
+                assert_eq!(
+                    figure.values[i][k], expected,
+                    "{key}, {}, {}",
+                    muscle.name, names[k]
+                );
             }
-            serde_json::Value::Array(a) => a.iter_mut().for_each(round),
-            serde_json::Value::Object(o) => o.values_mut().for_each(round),
-            _ => {}
         }
     }
-    round(&mut json);
-    // The forces figure shows the simulation's forces, the fibre figure its fibre lengths.
-    assert_eq!(data.forces.simulated_n[0].1[0], s.exercises[0].force);
-    assert_eq!(
-        data.muscles[0].1.values[3][7],
-        s.exercises[7].muscles[3].state.normalized_fiber_length
-    );
-    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
-        insta::assert_json_snapshot!("report_figures_initial", json);
-    });
 }

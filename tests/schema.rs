@@ -1,9 +1,11 @@
 //! The committed JSON Schema is what `model-tool schema` prints, generated from the format types;
 //! the JSON form of a model goes through serde and back unchanged.
 
+mod common;
+
+use common::tool_command;
 use model_tool::format::{Document, json_schema};
 use model_tool::load_model_text;
-use std::process::Command;
 
 const SCHEMA_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/schemas/model.schema.json");
 
@@ -18,23 +20,19 @@ fn the_committed_schema_is_current() {
 
 #[test]
 fn the_schema_command_prints_it_and_writes_it() {
-    let out = Command::new(env!("CARGO_BIN_EXE_model-tool"))
-        .arg("schema")
-        .output()
-        .unwrap();
+    let out = tool_command().arg("schema").output().unwrap();
     assert!(out.status.success());
     assert_eq!(String::from_utf8(out.stdout).unwrap(), json_schema());
-    let dir = std::env::temp_dir().join(format!("model-tool-schema-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::test_dir("schema");
     let file = dir.join("s.json");
-    let out = Command::new(env!("CARGO_BIN_EXE_model-tool"))
+    let out = tool_command()
         .args(["schema", "-o"])
         .arg(&file)
         .output()
         .unwrap();
     assert!(out.status.success());
     assert_eq!(std::fs::read_to_string(&file).unwrap(), json_schema());
-    let bad = Command::new(env!("CARGO_BIN_EXE_model-tool"))
+    let bad = tool_command()
         .args(["schema", "-o"])
         .arg(dir.join("no/such/dir/s.json"))
         .output()

@@ -194,7 +194,7 @@ fn thesis_format_tables_and_the_comparison_with_the_thesis() {
         s.total_abs_error_pct()
     ));
     println!("{comparison}");
-    insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
+    common::with_snapshots("", || {
         insta::assert_snapshot!("simulate_default_vs_thesis", comparison);
         insta::assert_snapshot!("simulate_default_tables", to_tables(m, s));
     });

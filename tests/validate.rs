@@ -1,14 +1,12 @@
 //! `validate`: the broken-file corpus (one rule per file, diagnostics snapshotted), the valid
 //! fixtures, and the command's exit codes and output formats.
 
+mod common;
+
+use common::tool_command as tool;
 use model_tool::diagnostic::Severity;
 use model_tool::load_model_text;
 use std::path::Path;
-use std::process::Command;
-
-fn tool() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_model-tool"))
-}
 
 fn rel(path: &Path) -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -20,7 +18,7 @@ fn rel(path: &Path) -> String {
 
 #[test]
 fn every_broken_file_is_rejected_with_positioned_errors() {
-    insta::with_settings!({ snapshot_path => "../snapshots/invalid", prepend_module_to_snapshot => false }, {
+    common::with_snapshots("invalid", || {
         insta::glob!("invalid/*.xml", |path| {
             let text = std::fs::read_to_string(path).unwrap();
             let loaded = load_model_text(&rel(path), text);
@@ -42,7 +40,7 @@ fn every_broken_file_is_rejected_with_positioned_errors() {
 
 #[test]
 fn the_corpus_covers_at_least_thirty_rules() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/invalid");
+    let dir = common::root("tests/invalid");
     let n = std::fs::read_dir(dir)
         .unwrap()
         .filter(|e| {
@@ -133,8 +131,7 @@ fn usage_and_io_problems_give_exit_2() {
 
 #[test]
 fn oversized_files_are_refused_before_reading() {
-    let dir = std::env::temp_dir().join(format!("model-tool-size-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::test_dir("size");
     let big = dir.join("big.xml");
     let f = std::fs::File::create(&big).unwrap();
     f.set_len(model_tool::format::read::MAX_FILE_BYTES as u64 + 1)
@@ -157,8 +154,7 @@ fn oversized_files_are_refused_before_reading() {
 
 #[test]
 fn non_utf8_files_are_an_io_error() {
-    let dir = std::env::temp_dir().join(format!("model-tool-utf8-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::test_dir("utf8");
     let f = dir.join("latin1.xml");
     std::fs::write(&f, b"<Model name=\"caf\xe9\" format=\"1\"/>").unwrap();
     let out = tool()

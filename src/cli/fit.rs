@@ -1,10 +1,10 @@
 use super::EXIT_USAGE;
-use model_tool::fit::objective::Kind;
 use model_tool::fit::rescale::Start;
 use model_tool::fit::selection::select;
-use model_tool::fit::{Options, Progress};
-use model_tool::format::patch::{MuscleParameter, ParameterChange, patch_muscle_parameters};
+use model_tool::fit::{Options, Progress, write_back};
 use model_tool::format::reference_lengths::{ReferenceLength, read_reference_lengths};
+use model_tool::model::MuscleParameter;
+use model_tool::report::directory::fit_files;
 use model_tool::report::fit::{to_json, to_tables};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -32,7 +32,7 @@ pub struct Args {
     /// All are still simulated and reported.
     #[arg(long)]
     exercises: Option<String>,
-    /// `table`: the thesis's Tables 5–8 and 10 for the run, then the fitted model's tables;
+    /// `table`: the thesis's Tables 5–10 for the run, then the fitted model's tables;
     /// `json`: everything, for scripts.
     #[arg(long, value_enum, default_value = "table")]
     format: Format,
@@ -45,7 +45,7 @@ pub struct Args {
     /// The parameters fitted, of every muscle: `lom` (optimal fibre length), `lst` (tendon
     /// slack length), comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "lom,lst")]
-    params: Vec<Param>,
+    params: Vec<MuscleParameter>,
     /// Solver runs after the first, each from the best point so far with every parameter
     /// kicked by up to ±15 %.
     #[arg(long, default_value_t = Options::default().restarts)]
@@ -67,12 +67,6 @@ pub struct Args {
     /// models (index.html with SVG figures) into this directory (created if missing).
     #[arg(long)]
     report: Option<PathBuf>,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Param {
-    Lom,
-    Lst,
 }
 
 /// The reference lengths file, its problems printed.
@@ -122,14 +116,10 @@ pub fn run(args: Args) -> ExitCode {
         );
         return ExitCode::from(1);
     }
-    let mut parameters: Vec<Kind> = Vec::new();
-    for p in &args.params {
-        let kind = match p {
-            Param::Lom => Kind::OptimalFiberLength,
-            Param::Lst => Kind::TendonSlackLength,
-        };
-        if !parameters.contains(&kind) {
-            parameters.push(kind);
+    let mut parameters: Vec<MuscleParameter> = Vec::new();
+    for &p in &args.params {
+        if !parameters.contains(&p) {
+            parameters.push(p);
         }
     }
     let start = match &args.rescale {
@@ -181,20 +171,7 @@ pub fn run(args: Args) -> ExitCode {
         );
         return ExitCode::from(1);
     }
-    let changes: Vec<ParameterChange> = fit
-        .variables
-        .iter()
-        .zip(&fit.outcome.x)
-        .map(|(v, &x)| ParameterChange {
-            muscle: model.muscles[v.muscle].name.clone(),
-            parameter: match v.kind {
-                Kind::OptimalFiberLength => MuscleParameter::OptimalFiberLength,
-                Kind::TendonSlackLength => MuscleParameter::TendonSlackLength,
-            },
-            value: x,
-        })
-        .collect();
-    let text = match patch_muscle_parameters(&source.text, &changes) {
+    let text = match write_back(&source.text, &fit) {
         Ok(t) => t,
         Err(e) => {
             eprintln!(
@@ -217,10 +194,18 @@ pub fn run(args: Args) -> ExitCode {
     }
     let tables = to_tables(&model, &fit);
     let json = to_json(&model, &fit);
-    if let Some(dir) = &args.report
-        && let Err(code) = write_report(dir, &model, &fit, &tables, &json)
-    {
-        return code;
+    if let Some(dir) = &args.report {
+        let files = match fit_files(&model, &fit) {
+            Ok(f) => f,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(1);
+            }
+        };
+        if let Err(e) = model_tool::output::write_files(dir, &files) {
+            eprintln!("{}: error: cannot write the report: {e}", dir.display());
+            return ExitCode::from(EXIT_USAGE);
+        }
     }
     let report = match args.format {
         Format::Table => tables,
@@ -242,71 +227,4 @@ fn progress_bar(runs: usize) -> Option<indicatif::ProgressBar> {
         bar.set_style(style);
     }
     Some(bar)
-}
-
-/// The run's files in `dir`, each written atomically.
-fn write_report(
-    dir: &Path,
-    initial: &model_tool::model::Model,
-    fit: &model_tool::fit::Fit,
-    tables: &str,
-    json: &str,
-) -> Result<(), ExitCode> {
-    use model_tool::report::html::{Scenario, report};
-    if let Err(e) = std::fs::create_dir_all(dir) {
-        eprintln!(
-            "{}: error: cannot create the report directory: {e}",
-            dir.display()
-        );
-        return Err(ExitCode::from(EXIT_USAGE));
-    }
-    // The HTML report of the run (docs/report.md): the initial model, the rescaled start when
-    // the fit took one, and the fitted model.
-    let mut scenarios = vec![Scenario {
-        name: "initial",
-        model: initial,
-        simulation: &fit.initial,
-    }];
-    if let Some(r) = &fit.rescaling {
-        scenarios.push(Scenario {
-            name: "rescaled_start",
-            model: &r.model,
-            simulation: &r.simulation,
-        });
-    }
-    scenarios.push(Scenario {
-        name: "fitted",
-        model: &fit.model,
-        simulation: &fit.fitted,
-    });
-    let html = match report(&scenarios) {
-        Ok((files, _)) => files,
-        Err(e) => {
-            eprintln!("error: cannot draw the report's figures: {e}");
-            return Err(ExitCode::from(1));
-        }
-    };
-    let mut files = vec![
-        ("fit.txt".to_string(), tables.to_string()),
-        ("fit.json".to_string(), json.to_string()),
-        (
-            "exercises.csv".to_string(),
-            model_tool::report::simulation::to_csv(&fit.model, &fit.fitted),
-        ),
-        (
-            "poses.csv".to_string(),
-            model_tool::report::simulation::to_poses_csv(&fit.model, &fit.fitted),
-        ),
-    ];
-    // The figures, then index.html last, so an index never points at a missing file.
-    files.extend(html.iter().skip(1).cloned());
-    files.extend(html.into_iter().take(1));
-    for (name, text) in files {
-        let path = dir.join(&name);
-        if let Err(e) = model_tool::output::write_atomic(&path, text.as_bytes()) {
-            eprintln!("{}: error: cannot write: {e}", path.display());
-            return Err(ExitCode::from(EXIT_USAGE));
-        }
-    }
-    Ok(())
 }

@@ -1,5 +1,6 @@
 use super::EXIT_USAGE;
-use model_tool::report::html::{Scenario, report};
+use model_tool::report::directory::html_files;
+use model_tool::report::html::Scenario;
 use model_tool::simulation::Simulation;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -53,27 +54,19 @@ pub fn run(args: Args) -> ExitCode {
             simulation,
         })
         .collect();
-    let files = match report(&scenarios) {
-        Ok((files, _)) => files,
+    let files = match html_files(&scenarios) {
+        Ok(files) => files,
         Err(e) => {
-            eprintln!("error: cannot draw the figures: {e}");
+            eprintln!("error: {e}");
             return ExitCode::from(1);
         }
     };
-    if let Err(e) = std::fs::create_dir_all(&args.output) {
+    if let Err(e) = model_tool::output::write_files(&args.output, &files) {
         eprintln!(
-            "{}: error: cannot create the directory: {e}",
+            "{}: error: cannot write the report: {e}",
             args.output.display()
         );
         return ExitCode::from(EXIT_USAGE);
-    }
-    // The figures first and index.html last, so an index never points at missing files.
-    for (name, text) in files.iter().skip(1).chain(files.iter().take(1)) {
-        let path = args.output.join(name);
-        if let Err(e) = model_tool::output::write_atomic(&path, text.as_bytes()) {
-            eprintln!("{}: error: cannot write: {e}", path.display());
-            return ExitCode::from(EXIT_USAGE);
-        }
     }
     ExitCode::SUCCESS
 }

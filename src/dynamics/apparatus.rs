@@ -1,4 +1,4 @@
-//! The exercise (apparatus) force at a pose: the KKT solve of design §4.5 and the gains
+//! The exercise (apparatus) force at a pose: the KKT solve of docs/method.md §5 and the gains
 //! g_m = ∂F/∂F_m, which make the force linear in the muscle forces: F = Σ g_m F_m (+ gravity).
 
 use super::mass_matrix::{angular_jacobian, gravity_forces, mass_matrix, point_jacobian};

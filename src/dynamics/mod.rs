@@ -1,5 +1,5 @@
 //! Rigid-body dynamics at rest (q̇ = 0): the mass matrix of the chain, and the exercise force as
-//! the apparatus constraint's multiplier of the KKT system (design §4.5)
+//! the apparatus constraint's multiplier of the KKT system (docs/method.md §5)
 //!
 //! ```text
 //! [ M  Gᵀ ] [ q̈ ]   [ τ ]

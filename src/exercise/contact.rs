@@ -1,7 +1,7 @@
 //! The constraint surfaces' forces at an exercise's posture: the thorax's normal force on each
 //! scapular contact point under the exercise's muscle forces (and gravity when included).
 //!
-//! The scapulothoracic constraint is bilateral (design §4.2), so it may pull as well as push;
+//! The scapulothoracic constraint is bilateral (docs/method.md §2), so it may pull as well as push;
 //! a negative force is where a real scapula would lift off the thorax (winging), and the
 //! reported maximum relies on the thorax holding it there.
 

@@ -7,7 +7,7 @@
 //! Stepping along the tangent instead follows the family round folds to its true ends: a
 //! coordinate reaching its range (solved exactly onto the bound), or no posture beyond.
 
-use super::posture::Posture;
+use super::posture::{NoPosture, Posture};
 use crate::model::CoordinateIndex;
 use nalgebra::{DMatrix, DVector};
 
@@ -32,7 +32,7 @@ pub enum End {
     /// The coordinate reached this bound of its range (the end point lies on it).
     Range(CoordinateIndex, f64),
     /// No posture beyond: the equations stop having a solution, or leave the branch.
-    NoPosture(String),
+    NoPosture(NoPosture),
     /// The family closed on itself.
     Closed,
     /// Cut after [`MAX_POINTS`] steps.
@@ -89,13 +89,11 @@ impl Posture<'_> {
     }
 
     /// Traces the family both ways from the solved posture `start`.
-    pub fn trace(&self, start: Vec<f64>) -> Result<Trace, String> {
+    pub fn trace(&self, start: Vec<f64>) -> Result<Trace, NoPosture> {
         let k = self.unknowns.len() + 1;
         let mut towards = DVector::zeros(k);
         towards[0] = 1.0;
-        let first = self
-            .point(start, &towards)
-            .ok_or("the posture family has no tangent at its start (the equations are singular)")?;
+        let first = self.point(start, &towards).ok_or(NoPosture::NoTangent)?;
         let (mut back, back_end) = self.trace_one_way(&first, -1.0);
         let (ahead, ahead_end) = self.trace_one_way(&first, 1.0);
         back.reverse();
@@ -150,22 +148,14 @@ impl Posture<'_> {
                         points.push(point);
                         (points, End::Range(c, bound))
                     }
-                    None => (
-                        points,
-                        End::NoPosture(
-                            "no posture on the range bound where the family leaves it".into(),
-                        ),
-                    ),
+                    None => (points, End::NoPosture(NoPosture::NoneOnBound)),
                 };
             }
             if let Err(reason) = self.branch(&q) {
                 return (points, End::NoPosture(reason));
             }
             let Some(next) = self.point(q, &current.tangent) else {
-                return (
-                    points,
-                    End::NoPosture("the posture equations are singular".into()),
-                );
+                return (points, End::NoPosture(NoPosture::Singular));
             };
             if iterations <= 3 {
                 h = (1.5 * h).min(MAX_STEP);

@@ -15,7 +15,7 @@
 
 use super::family::End;
 use super::local::Local;
-use super::posture::{Posture, PostureError};
+use super::posture::{NoPosture, Posture, PostureError};
 use super::slide::{self, Slide};
 use super::{
     Activation, ExerciseError, ExerciseResult, Family, Geometry, MuscleInExercise,
@@ -115,7 +115,7 @@ impl Simulator<'_> {
             source: PostureError::Unreachable {
                 elevation: target.elevation,
                 protraction: target.protraction,
-                detail: "no posture of the family gives a force".into(),
+                detail: NoPosture::NoForce,
             },
         };
         let mut solved: Vec<Solved> = Vec::new();

@@ -1,6 +1,6 @@
 //! One exercise end to end: the posture of maximal force along the family of postures that
 //! meet the protocol and the target angles, the activations from the gains' signs, and the
-//! exercise force (design §4.6).
+//! exercise force (docs/method.md §6).
 
 mod contact;
 pub mod family;
@@ -19,7 +19,7 @@ use crate::path::MusclePaths;
 use family::Trace;
 use local::Local;
 pub use maximum::ForceTables;
-use posture::{Posture, PostureError};
+use posture::{NoPosture, Posture, PostureError};
 use slide::Slide;
 use std::cell::OnceCell;
 
@@ -248,7 +248,7 @@ impl<'a> Simulator<'a> {
     /// A first posture of the family: the family coordinate at its default value, else at the
     /// nearest of [`START_TRIES`] values across its range that has a posture; each try starts
     /// from the default pose.
-    fn start(&self, posture: &Posture) -> Result<Vec<f64>, String> {
+    fn start(&self, posture: &Posture) -> Result<Vec<f64>, NoPosture> {
         let m = self.model;
         let fam = posture.family;
         let (lo, hi) = (m.coordinates[fam].min, m.coordinates[fam].max);
@@ -261,20 +261,23 @@ impl<'a> Simulator<'a> {
                 .abs()
                 .total_cmp(&(b - default[fam]).abs())
         });
-        tries.insert(0, default[fam].clamp(lo, hi));
-        let mut first_reason = None;
-        for x in tries {
+        let first = default[fam].clamp(lo, hi);
+        let attempt = |x: f64| {
             let mut q = default.clone();
             q[fam] = x;
-            match posture.solve(&mut q) {
-                Ok(()) => return Ok(q),
-                Err(reason) => {
-                    first_reason
-                        .get_or_insert(format!("{} = {x:.3}: {reason}", m.coordinates[fam].name));
-                }
-            }
-        }
-        Err(first_reason.unwrap_or_default())
+            posture.solve(&mut q).map(|()| q)
+        };
+        // The default value's failure is the one reported: the others only widen the search.
+        attempt(first).or_else(|reason| {
+            tries
+                .into_iter()
+                .find_map(|x| attempt(x).ok())
+                .ok_or_else(|| NoPosture::AtStart {
+                    coordinate: m.coordinates[fam].name.clone(),
+                    value: first,
+                    reason: Box::new(reason),
+                })
+        })
     }
 
     /// The posture problem of `target`, with its family coordinate chosen afresh or, for a
@@ -306,7 +309,7 @@ impl<'a> Simulator<'a> {
                     protocol: target.protocol.clone(),
                 })?;
         let posture = self.posture(target, protocol, None)?;
-        let unreachable = |detail: String| ExerciseError::Posture {
+        let unreachable = |detail: NoPosture| ExerciseError::Posture {
             exercise: exercise.into(),
             source: PostureError::Unreachable {
                 elevation: target.elevation,

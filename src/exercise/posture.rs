@@ -1,4 +1,4 @@
-//! The posture of one exercise (design §4.6): the coordinates that meet the constraint, the
+//! The posture of one exercise (docs/method.md §6): the coordinates that meet the constraint, the
 //! humeral-axis direction, the humeral axial rotation, the held coordinates and the two target
 //! angles — a one-parameter family for the shoulder — and, along that family, the posture of
 //! maximal exercise force.
@@ -32,7 +32,7 @@ pub struct Posture<'a> {
     pub unknowns: Vec<CoordinateIndex>,
     /// Held coordinates with their values.
     held: Vec<(CoordinateIndex, f64)>,
-    /// Scratch frames for the residuals.
+    /// Working frames for the residuals.
     frames: std::cell::RefCell<Frames>,
     /// The measures' values at the default pose (subtracted when relative), computed once.
     offsets: (f64, f64),
@@ -56,7 +56,40 @@ pub enum PostureError {
     Unreachable {
         elevation: f64,
         protraction: f64,
-        detail: String,
+        detail: NoPosture,
+    },
+}
+
+/// Why there is no posture at a point of the posture problem (or beyond a family's end).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoPosture {
+    #[error("the posture equations are singular")]
+    Singular,
+    #[error("the posture family has no tangent at its start (the equations are singular)")]
+    NoTangent,
+    #[error("Newton did not converge (residual {residual:.2e})")]
+    NotConverged { residual: f64 },
+    #[error("{coordinate} = {value:.4} is outside its range [{min}, {max}]")]
+    OutOfRange {
+        coordinate: String,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
+    #[error("the humerus points against the required direction")]
+    HumerusReversed,
+    #[error("the epicondyle axis is turned half a turn from the required one")]
+    EpicondyleReversed,
+    #[error("no posture on the range bound where the family leaves it")]
+    NoneOnBound,
+    #[error("no posture of the family gives a force")]
+    NoForce,
+    /// The first start tried, with the family coordinate at `value`.
+    #[error("{coordinate} = {value:.3}: {reason}")]
+    AtStart {
+        coordinate: String,
+        value: f64,
+        reason: Box<NoPosture>,
     },
 }
 
@@ -242,7 +275,7 @@ impl<'a> Posture<'a> {
 
     /// Solves the unknowns of `q` in place (they are the start), with the family coordinate and
     /// the held ones as given; `Err` with the reason when it does not converge within range.
-    pub fn solve(&self, q: &mut [f64]) -> Result<(), String> {
+    pub fn solve(&self, q: &mut [f64]) -> Result<(), NoPosture> {
         let mut along = DVector::zeros(self.unknowns.len() + 1);
         along[0] = 1.0;
         let at = q[self.family];
@@ -253,7 +286,12 @@ impl<'a> Posture<'a> {
     /// Solves the equations together with one more, `along`·z = `at` over the free coordinates
     /// z (a hyperplane through the family, or one coordinate held), in place from `q`. Only
     /// convergence is checked here, not ranges or branch. Returns the iterations taken.
-    pub fn correct(&self, q: &mut [f64], along: &DVector<f64>, at: f64) -> Result<usize, String> {
+    pub fn correct(
+        &self,
+        q: &mut [f64],
+        along: &DVector<f64>,
+        at: f64,
+    ) -> Result<usize, NoPosture> {
         for &(c, v) in &self.held {
             q[c] = v;
         }
@@ -293,7 +331,7 @@ impl<'a> Posture<'a> {
             }
             let Some(step) = stacked(&j).lu().solve(&r) else {
                 if fresh {
-                    return Err("the posture equations are singular".into());
+                    return Err(NoPosture::Singular);
                 }
                 j = self.jacobian(q);
                 fresh = true;
@@ -329,7 +367,7 @@ impl<'a> Posture<'a> {
             r = r_new;
             worst = new_worst;
         }
-        Err(format!("Newton did not converge (residual {worst:.2e})"))
+        Err(NoPosture::NotConverged { residual: worst })
     }
 
     /// The coordinate furthest outside its range at `q`, with the bound it crossed.
@@ -351,28 +389,30 @@ impl<'a> Posture<'a> {
     }
 
     /// The range and branch checks of a solved posture.
-    pub fn check(&self, q: &[f64]) -> Result<(), String> {
+    pub fn check(&self, q: &[f64]) -> Result<(), NoPosture> {
         if let Some((c, _)) = self.range_violation(q) {
             let coord = &self.model.coordinates[c];
-            return Err(format!(
-                "{} = {:.4} is outside its range [{}, {}]",
-                coord.name, q[c], coord.min, coord.max
-            ));
+            return Err(NoPosture::OutOfRange {
+                coordinate: coord.name.clone(),
+                value: q[c],
+                min: coord.min,
+                max: coord.max,
+            });
         }
         self.branch(q)
     }
 
     /// The branch checks: the humerus along the required direction (not against it), and the
     /// epicondyle axis the required way round (not half a turn from it).
-    pub fn branch(&self, q: &[f64]) -> Result<(), String> {
+    pub fn branch(&self, q: &[f64]) -> Result<(), NoPosture> {
         let mut frames = self.frames.borrow_mut();
         frames.update(self.model, q);
         let (u, e, t) = self.axes(&frames);
         if u.dot(&self.protocol.humeral_direction) <= 0.0 {
-            return Err("the humerus points against the required direction".into());
+            return Err(NoPosture::HumerusReversed);
         }
         if e.dot(&t) <= 0.0 {
-            return Err("the epicondyle axis is turned half a turn from the required one".into());
+            return Err(NoPosture::EpicondyleReversed);
         }
         Ok(())
     }

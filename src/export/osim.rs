@@ -18,6 +18,7 @@
 //! default pose), the protocols, the `thesis` curve set, a stub's cap, a wrap sense, and the
 //! classic wrap objects' approximations.
 
+use crate::format::write::escape;
 use crate::format::write::format_number;
 use crate::kinematics::{ConstraintSolver, Frames};
 use crate::model::{
@@ -31,7 +32,7 @@ use std::fmt::Write;
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum OsimError {
     #[error("the default pose cannot be solved: {0}")]
-    DefaultPose(String),
+    DefaultPose(crate::kinematics::ConstraintError),
 }
 
 /// How obstacles are exported.
@@ -130,19 +131,12 @@ fn v3(v: &Vector3<f64>) -> String {
     )
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// The OpenSim path of a body: `/ground` for the ground, `/bodyset/<name>` otherwise.
 fn frame_path(model: &Model, body: usize) -> String {
     if body == model.ground {
         "/ground".into()
     } else {
-        format!("/bodyset/{}", esc(&model.bodies[body].name))
+        format!("/bodyset/{}", escape(&model.bodies[body].name))
     }
 }
 
@@ -177,12 +171,12 @@ fn custom_joint(
     rotations: &[(usize, Vector3<f64>)],
 ) {
     let (parent_frame, child_frame) = (format!("{name}_offset"), format!("{name}_child"));
-    let _ = writeln!(o, "      <CustomJoint name=\"{}\">", esc(name));
+    let _ = writeln!(o, "      <CustomJoint name=\"{}\">", escape(name));
     let _ = writeln!(
         o,
         "        <socket_parent_frame>{}</socket_parent_frame><socket_child_frame>{}</socket_child_frame>",
-        esc(&parent_frame),
-        esc(&child_frame)
+        escape(&parent_frame),
+        escape(&child_frame)
     );
     let _ = writeln!(o, "        <coordinates>");
     for &(c, _) in rotations {
@@ -190,7 +184,7 @@ fn custom_joint(
         let _ = writeln!(
             o,
             "          <Coordinate name=\"{}\"><default_value>{}</default_value><range>{} {}</range><clamped>false</clamped><locked>{}</locked></Coordinate>",
-            esc(&coord.name),
+            escape(&coord.name),
             format_number(default_pose[c]),
             format_number(coord.min),
             format_number(coord.max),
@@ -202,14 +196,14 @@ fn custom_joint(
     let _ = writeln!(
         o,
         "          <PhysicalOffsetFrame name=\"{}\"><socket_parent>{parent}</socket_parent><translation>{}</translation><orientation>{}</orientation></PhysicalOffsetFrame>",
-        esc(&parent_frame),
+        escape(&parent_frame),
         v3(location),
         v3(&Vector3::from(xyz_angles(orientation)))
     );
     let _ = writeln!(
         o,
         "          <PhysicalOffsetFrame name=\"{}\"><socket_parent>{child}</socket_parent><translation>0 0 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame>",
-        esc(&child_frame)
+        escape(&child_frame)
     );
     let _ = writeln!(o, "        </frames>");
     let _ = writeln!(o, "        <SpatialTransform>");
@@ -234,7 +228,7 @@ fn custom_joint(
                     o,
                     "          <TransformAxis name=\"rotation{}\"><coordinates>{}</coordinates><axis>{}</axis><LinearFunction name=\"function\"><coefficients>1 0</coefficients></LinearFunction></TransformAxis>",
                     k + 1,
-                    esc(&model.coordinates[c].name),
+                    escape(&model.coordinates[c].name),
                     v3(axis)
                 );
             }
@@ -332,7 +326,7 @@ fn warnings(model: &Model, options: &Options) -> Vec<String> {
 
 /// The model as OpenSim 4.6 `.osim` text, with what it could not carry over.
 pub fn export(model: &Model, options: &Options) -> Result<Osim, OsimError> {
-    let solver = ConstraintSolver::new(model).map_err(|e| OsimError::DefaultPose(e.to_string()))?;
+    let solver = ConstraintSolver::new(model).map_err(OsimError::DefaultPose)?;
     let mut frames = Frames::new(model);
     frames.update(model, &solver.default_pose);
     let warnings = warnings(model, options);
@@ -344,13 +338,13 @@ pub fn export(model: &Model, options: &Options) -> Result<Osim, OsimError> {
         o,
         "<!-- Written by model-tool {} from model '{}'. -->",
         env!("CARGO_PKG_VERSION"),
-        esc(&model.name)
+        escape(&model.name)
     );
     for w in &warnings {
         let _ = writeln!(o, "<!-- Not carried over: {} -->", esc_comment(w));
     }
     let _ = writeln!(o, "<OpenSimDocument Version=\"40600\">");
-    let _ = writeln!(o, "  <Model name=\"{}\">", esc(&model.name));
+    let _ = writeln!(o, "  <Model name=\"{}\">", escape(&model.name));
     let _ = writeln!(o, "    <gravity>{}</gravity>", v3(&model.gravity));
     let forces = forces(model, options, &frames, &mut wrap_objects);
     let wrap_set = |objects: &str| {
@@ -384,7 +378,7 @@ pub fn export(model: &Model, options: &Options) -> Result<Osim, OsimError> {
         let _ = writeln!(
             o,
             "      <Body name=\"{}\"><mass>{}</mass><mass_center>{}</mass_center><inertia>{}</inertia>{}</Body>",
-            esc(&b.name),
+            escape(&b.name),
             format_number(m),
             v3(&c),
             six.iter()
@@ -399,7 +393,7 @@ pub fn export(model: &Model, options: &Options) -> Result<Osim, OsimError> {
             let _ = writeln!(
                 o,
                 "      <Body name=\"{}\"><mass>0</mass><mass_center>0 0 0</mass_center><inertia>0 0 0 0 0 0</inertia></Body>",
-                esc(&intermediate(&j.name, k))
+                escape(&intermediate(&j.name, k))
             );
         }
     }
@@ -430,12 +424,12 @@ pub fn export(model: &Model, options: &Options) -> Result<Osim, OsimError> {
                 let parent = if k == 0 {
                     frame_path(model, j.parent)
                 } else {
-                    format!("/bodyset/{}", esc(&intermediate(&j.name, k)))
+                    format!("/bodyset/{}", escape(&intermediate(&j.name, k)))
                 };
                 let child = if k + 1 == j.rotations.len() {
                     frame_path(model, j.child)
                 } else {
-                    format!("/bodyset/{}", esc(&intermediate(&j.name, k + 1)))
+                    format!("/bodyset/{}", escape(&intermediate(&j.name, k + 1)))
                 };
                 let (location, orientation) = if k == 0 {
                     (j.location, j.orientation)
@@ -466,7 +460,7 @@ pub fn export(model: &Model, options: &Options) -> Result<Osim, OsimError> {
         let _ = writeln!(
             o,
             "      <Marker name=\"{}\"><socket_parent_frame>{}</socket_parent_frame><location>{}</location></Marker>",
-            esc(&mk.name),
+            escape(&mk.name),
             frame_path(model, mk.body),
             v3(&mk.location)
         );
@@ -495,7 +489,7 @@ fn forces(
     let mut contact = String::new();
     let tag = options.muscle.tag();
     for (mi, m) in model.muscles.iter().enumerate() {
-        let _ = writeln!(o, "      <{tag} name=\"{}\">", esc(&m.name));
+        let _ = writeln!(o, "      <{tag} name=\"{}\">", escape(&m.name));
         let point = |o: &mut String, name: &str, body: usize, location: &Vector3<f64>| {
             let _ = writeln!(
                 o,
@@ -535,7 +529,7 @@ fn forces(
                         let _ = writeln!(
                             contact,
                             "      <{kind} name=\"{}\"><socket_frame>{}</socket_frame><location>{}</location><orientation>{}</orientation><radius>{}</radius></{kind}>",
-                            esc(&name),
+                            escape(&name),
                             frame_path(model, surface.frame.body),
                             v3(&surface.frame.location),
                             v3(&Vector3::from(xyz_angles(&surface.frame.orientation))),
@@ -545,7 +539,7 @@ fn forces(
                         let _ = writeln!(
                             o,
                             "          <Scholz2015GeometryPathObstacle name=\"obstacle_{s}\"><socket_contact_geometry>/contactgeometryset/{}</socket_contact_geometry><contact_hint>{}</contact_hint></Scholz2015GeometryPathObstacle>",
-                            esc(&name),
+                            escape(&name),
                             v3(&hint)
                         );
                     }
@@ -576,14 +570,14 @@ fn forces(
                         let object = match surface.cylinder {
                             Some(length) => format!(
                                 "<WrapCylinder name=\"{}\"><xyz_body_rotation>{rotation}</xyz_body_rotation><translation>{translation}</translation><quadrant>{}</quadrant><radius>{}</radius><length>{}</length></WrapCylinder>",
-                                esc(&name),
+                                escape(&name),
                                 classic_quadrant(model, frames, mi, s, surface),
                                 format_number(surface.radius),
                                 format_number(length)
                             ),
                             None => format!(
                                 "<WrapSphere name=\"{}\"><xyz_body_rotation>{rotation}</xyz_body_rotation><translation>{translation}</translation><quadrant>all</quadrant><radius>{}</radius></WrapSphere>",
-                                esc(&name),
+                                escape(&name),
                                 format_number(surface.radius)
                             ),
                         };
@@ -591,7 +585,7 @@ fn forces(
                         let _ = write!(
                             o,
                             "<PathWrap name=\"pathwrap{s}\"><wrap_object>{}</wrap_object><method>hybrid</method></PathWrap>",
-                            esc(&name)
+                            escape(&name)
                         );
                     }
                     let _ = write!(o, "</objects></PathWrapSet>");

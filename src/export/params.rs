@@ -5,7 +5,7 @@
 //! replaced by ours, byte for byte in place, and the rest of the file is left as it was.
 
 use crate::diagnostic::{Diagnostic, Diagnostics, Span};
-use crate::format::write::format_number;
+use crate::format::patch::{NumberEditError, number_edit, splice};
 use crate::format::xml::{self, Element};
 use crate::model::Model;
 
@@ -72,22 +72,14 @@ pub fn write_params(
             ("optimal_fiber_length", m.optimal_fiber_length.value),
             ("tendon_slack_length", m.tendon_slack_length.value),
         ] {
-            let Some(child) = element.children_named(tag).next() else {
-                diags.error(
+            match number_edit(osim, element, tag, value) {
+                Ok(edit) => edits.extend(edit),
+                Err(NumberEditError::Missing) => diags.error(
                     element.span,
                     format!("muscle '{their}' has no <{tag}> to write {} into", m.name),
-                );
-                continue;
-            };
-            match child.text_span {
-                Some(span) if child.text_is_plain => {
-                    let same = osim[span.start..span.end].trim().parse::<f64>().ok() == Some(value);
-                    if !same {
-                        edits.push((span, format_number(value)));
-                    }
-                }
-                _ => diags.error(
-                    child.value_span(),
+                ),
+                Err(NumberEditError::NotPlain(span)) => diags.error(
+                    span,
                     format!(
                         "muscle '{their}': <{tag}> is not a plain number here (a comment, reference or nothing inside); expected a number to replace"
                     ),
@@ -106,7 +98,7 @@ pub fn write_params(
         .map(|m| m.name.clone())
         .collect();
     Ok(Written {
-        text: crate::format::patch::splice(osim, edits),
+        text: splice(osim, edits),
         matched,
         ours_unmatched,
         theirs_unmatched,

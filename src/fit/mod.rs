@@ -1,4 +1,4 @@
-//! The parameter fit (design §4.7): Lom and Lst of every muscle so that the simulated maximal
+//! The parameter fit (docs/method.md §7): Lom and Lst of every muscle so that the simulated maximal
 //! exercise forces match the measured ones, each evaluation re-finding every exercise's
 //! maximal-force posture along its (once traced) posture family.
 //!
@@ -13,14 +13,18 @@
 pub mod objective;
 pub mod rescale;
 pub mod selection;
+mod write_back;
 
-use crate::exercise::{ExerciseResult, ForceTables, Simulator};
+pub use write_back::write_back;
+
+use crate::exercise::{ExerciseResult, Family, ForceTables, Simulator};
 use crate::format::targets::Target;
 use crate::model::Model;
+use crate::model::MuscleParameter;
 use crate::numeric::bounded_lm::{Outcome, Settings, minimize};
 use crate::numeric::random::XorShift;
 use crate::simulation::{Simulation, SimulationError};
-use objective::{Kind, Variable, residuals, set, values, variables};
+use objective::{Variable, residuals, set, values, variables};
 use rescale::{Rescaling, Start, ratios, start_values};
 
 /// The polish's iteration budget, in multiples of a run's (seed 4's all-12 polish needs 1277).
@@ -40,7 +44,7 @@ pub struct Options {
     /// Largest relative change of a parameter in a kick.
     pub kick: f64,
     /// The parameter kinds fitted (of every muscle).
-    pub parameters: Vec<Kind>,
+    pub parameters: Vec<MuscleParameter>,
     /// Where the first run starts.
     pub start: Start,
 }
@@ -49,8 +53,7 @@ impl Default for Options {
     fn default() -> Self {
         Options {
             // 60 iterations a run: runs that need more are rarely the best, and the best one
-            // is polished to convergence (seed 1: the same Σ|error| and a lower cost than with
-            // 200, in 10.5 s instead of 15).
+            // is polished to convergence.
             solver: Settings {
                 max_iterations: 60,
                 ..Settings::default()
@@ -58,7 +61,7 @@ impl Default for Options {
             restarts: 8,
             seed: 1,
             kick: 0.15,
-            parameters: vec![Kind::OptimalFiberLength, Kind::TendonSlackLength],
+            parameters: MuscleParameter::ALL.to_vec(),
             start: Start::Model,
         }
     }
@@ -143,17 +146,19 @@ pub fn fit(
     let mut best: Option<Outcome> = None;
     let mut runs: Vec<Outcome> = Vec::with_capacity(runs_total + 1);
     let mut random = XorShift::new(options.seed);
+    // The first evaluation that failed: when no evaluation succeeds, the fit fails with it.
+    let mut first_error: Option<SimulationError> = None;
     let mut solve = |start: &[f64], solver: Settings, run: usize, best_cost: f64| {
         let mut run_best = f64::INFINITY;
         minimize(start, &lo, &hi, solver, |x| {
             set(&mut work, &vars, x);
-            let sim = Simulator::new(&work, gravity).ok()?;
-            let tables = ForceTables::new(&work, &ranges);
-            let exercises: Vec<ExerciseResult> = families
-                .iter()
-                .map(|f| sim.maximum_with(f, tables.as_ref()))
-                .collect::<Result<_, _>>()
-                .ok()?;
+            let exercises = match evaluate(&work, &families, &ranges, gravity) {
+                Ok(e) => e,
+                Err(e) => {
+                    first_error.get_or_insert(e);
+                    return None;
+                }
+            };
             let (r, j) = residuals(&work, &exercises, &in_fit, &vars);
             run_best = run_best.min(0.5 * r.norm_squared());
             progress(Progress {
@@ -197,6 +202,11 @@ pub fn fit(
         best = Some(outcome);
     }
     let outcome = best.expect("at least one run");
+    if !outcome.cost.is_finite()
+        && let Some(e) = first_error
+    {
+        return Err(e);
+    }
     set(&mut work, &vars, &outcome.x);
     let simulated = Simulation::run(&work, targets, gravity)?;
     Ok(Fit {
@@ -210,4 +220,19 @@ pub fn fit(
         runs,
         options: options.clone(),
     })
+}
+
+/// Every family's maximum with `model`'s parameters: one evaluation of the objective's forces.
+fn evaluate(
+    model: &Model,
+    families: &[Family],
+    ranges: &[(f64, f64)],
+    gravity: bool,
+) -> Result<Vec<ExerciseResult>, SimulationError> {
+    let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
+    let tables = ForceTables::new(model, ranges);
+    Ok(families
+        .iter()
+        .map(|f| sim.maximum_with(f, tables.as_ref()))
+        .collect::<Result<_, _>>()?)
 }

@@ -32,7 +32,7 @@ use crate::exercise::gradient::muscle_force_derivatives;
 use crate::exercise::slide::Slide;
 use crate::exercise::{ExerciseResult, MuscleInExercise, NEGLIGIBLE_GAIN};
 use crate::format::targets::Target;
-use crate::model::{Model, Muscle, Parameter};
+use crate::model::{Model, MuscleParameter};
 use crate::muscle::ForceDerivatives;
 use nalgebra::{DMatrix, DVector};
 
@@ -115,8 +115,8 @@ fn passive_rows(
         let v = &variables[c];
         let held = if v.muscle == j {
             match v.kind {
-                Kind::OptimalFiberLength => own[j].optimal_fiber_length,
-                Kind::TendonSlackLength => own[j].tendon_slack_length,
+                MuscleParameter::OptimalFiberLength => own[j].optimal_fiber_length,
+                MuscleParameter::TendonSlackLength => own[j].tendon_slack_length,
             }
         } else {
             0.0
@@ -182,32 +182,14 @@ type Peak<'a> = (
 type Row = (f64, Vec<f64>);
 
 /// Which parameter a variable is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Kind {
-    OptimalFiberLength,
-    TendonSlackLength,
-}
-
-impl Kind {
-    pub fn of(self, m: &Muscle) -> &Parameter {
-        match self {
-            Kind::OptimalFiberLength => &m.optimal_fiber_length,
-            Kind::TendonSlackLength => &m.tendon_slack_length,
+/// The gradient's entry for a parameter: (∂F/∂p, ∂l̃/∂p).
+fn derivatives(kind: MuscleParameter, d: &ForceDerivatives) -> (f64, f64) {
+    match kind {
+        MuscleParameter::OptimalFiberLength => {
+            (d.optimal_fiber_length, d.fiber_per_optimal_fiber_length)
         }
-    }
-
-    fn of_mut(self, m: &mut Muscle) -> &mut Parameter {
-        match self {
-            Kind::OptimalFiberLength => &mut m.optimal_fiber_length,
-            Kind::TendonSlackLength => &mut m.tendon_slack_length,
-        }
-    }
-
-    /// The gradient's entry for this parameter: (∂F/∂p, ∂l̃/∂p).
-    fn derivatives(self, d: &ForceDerivatives) -> (f64, f64) {
-        match self {
-            Kind::OptimalFiberLength => (d.optimal_fiber_length, d.fiber_per_optimal_fiber_length),
-            Kind::TendonSlackLength => (d.tendon_slack_length, d.fiber_per_tendon_slack_length),
+        MuscleParameter::TendonSlackLength => {
+            (d.tendon_slack_length, d.fiber_per_tendon_slack_length)
         }
     }
 }
@@ -215,7 +197,7 @@ impl Kind {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Variable {
     pub muscle: usize,
-    pub kind: Kind,
+    pub kind: MuscleParameter,
     pub min: f64,
     pub max: f64,
 }
@@ -228,14 +210,14 @@ pub fn variables(model: &Model) -> Vec<Variable> {
         let lom = m.optimal_fiber_length;
         out.push(Variable {
             muscle: i,
-            kind: Kind::OptimalFiberLength,
+            kind: MuscleParameter::OptimalFiberLength,
             min: lom.min.unwrap_or(0.25 * lom.value),
             max: lom.max.unwrap_or(4.0 * lom.value),
         });
         let lst = m.tendon_slack_length;
         out.push(Variable {
             muscle: i,
-            kind: Kind::TendonSlackLength,
+            kind: MuscleParameter::TendonSlackLength,
             min: lst.min.unwrap_or(0.0001),
             max: lst.max.unwrap_or((2.0 * lst.value).max(0.25)),
         });
@@ -304,7 +286,7 @@ pub fn residuals(
             .map(|(at, own, _)| {
                 variables
                     .iter()
-                    .map(|v| at[v.muscle].gain * v.kind.derivatives(&own[v.muscle]).0)
+                    .map(|v| at[v.muscle].gain * derivatives(v.kind, &own[v.muscle]).0)
                     .collect()
             })
             .collect();
@@ -331,15 +313,15 @@ pub fn residuals(
                 slide.as_ref().map_or(0.0, |s| {
                     let (lom, lst) = s.sigma_per_parameter[v.muscle];
                     match v.kind {
-                        Kind::OptimalFiberLength => lom,
-                        Kind::TendonSlackLength => lst,
+                        MuscleParameter::OptimalFiberLength => lom,
+                        MuscleParameter::TendonSlackLength => lst,
                     }
                 })
             };
             let fibre = |i: usize, c: usize| {
                 let v = &variables[c];
                 let held = if v.muscle == i {
-                    v.kind.derivatives(&own[i]).1
+                    derivatives(v.kind, &own[i]).1
                 } else {
                     0.0
                 };

@@ -1,4 +1,4 @@
-//! The rescaled starting point (design §4.7): the model's Lom and Lst of each muscle scaled by
+//! The rescaled starting point (docs/method.md §7): the model's Lom and Lst of each muscle scaled by
 //! the ratio of its musculotendon lengths to a reference model's at the same exercises, so
 //! that a muscle whose line is shorter here than in the model its parameters came from starts
 //! with its fibres at the same normalised length. The volume is kept (Fom follows from it).

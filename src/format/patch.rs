@@ -7,33 +7,13 @@
 use super::write::format_number;
 use super::xml::{self, Element};
 use crate::diagnostic::{Diagnostics, Span};
-use std::fmt;
 
-/// A muscle value that can be patched: the text of the element of this name in `<Muscle>`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum MuscleParameter {
-    OptimalFiberLength,
-    TendonSlackLength,
-    Volume,
-    MaxIsometricForce,
-}
-
-impl MuscleParameter {
-    pub fn element_name(self) -> &'static str {
-        match self {
-            MuscleParameter::OptimalFiberLength => "optimal_fiber_length",
-            MuscleParameter::TendonSlackLength => "tendon_slack_length",
-            MuscleParameter::Volume => "volume",
-            MuscleParameter::MaxIsometricForce => "max_isometric_force",
-        }
-    }
-}
-
-/// One new value.
+/// One new value: the text of `<element>` in the named `<Muscle>`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParameterChange {
     pub muscle: String,
-    pub parameter: MuscleParameter,
+    /// The element's name, e.g. `optimal_fiber_length`.
+    pub element: &'static str,
     pub value: f64,
 }
 
@@ -68,12 +48,6 @@ pub enum PatchError {
     },
 }
 
-impl fmt::Display for MuscleParameter {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.element_name())
-    }
-}
-
 /// Applies `changes` to `text`. A value equal to the one already written keeps its text.
 pub fn patch_muscle_parameters(
     text: &str,
@@ -95,7 +69,7 @@ pub fn patch_muscle_parameters(
         .collect();
     let mut edits: Vec<(Span, String)> = Vec::new();
     for change in changes {
-        let element = change.parameter.element_name();
+        let element = change.element;
         if !change.value.is_finite() {
             return Err(PatchError::NotFinite {
                 muscle: change.muscle.clone(),
@@ -110,35 +84,58 @@ pub fn patch_muscle_parameters(
                     .is_some_and(|a| a.value == change.muscle)
             })
             .ok_or_else(|| PatchError::NoSuchMuscle(change.muscle.clone()))?;
-        let el =
-            muscle
-                .children_named(element)
-                .next()
-                .ok_or_else(|| PatchError::NoSuchParameter {
-                    muscle: change.muscle.clone(),
-                    element,
-                })?;
-        let span = match el.text_span {
-            Some(s) if el.text_is_plain => s,
-            _ => {
-                return Err(PatchError::NotPlain {
+        let edit = number_edit(text, muscle, element, change.value).map_err(|e| match e {
+            NumberEditError::Missing => PatchError::NoSuchParameter {
+                muscle: change.muscle.clone(),
+                element,
+            },
+            NumberEditError::NotPlain(_) => PatchError::NotPlain {
+                muscle: change.muscle.clone(),
+                element,
+            },
+        })?;
+        if let Some((span, new)) = edit {
+            if edits.iter().any(|(s, _)| *s == span) {
+                return Err(PatchError::Twice {
                     muscle: change.muscle.clone(),
                     element,
                 });
             }
-        };
-        if edits.iter().any(|(s, _)| *s == span) {
-            return Err(PatchError::Twice {
-                muscle: change.muscle.clone(),
-                element,
-            });
-        }
-        let unchanged = text[span.start..span.end].parse::<f64>().ok() == Some(change.value);
-        if !unchanged {
-            edits.push((span, format_number(change.value)));
+            edits.push((span, new));
         }
     }
     Ok(splice(text, edits))
+}
+
+/// Why a number could not be written into an element's child.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NumberEditError {
+    /// The element has no child of that name.
+    Missing,
+    /// The child's text is split by a comment or reference, or empty (its span, for messages).
+    NotPlain(Span),
+}
+
+/// The edit that makes the text of `parent`'s first `<tag>` child read `value` (in `text`, the
+/// document `parent` was parsed from): `None` when it already reads as that number, so an
+/// unchanged value keeps its text byte for byte.
+pub fn number_edit(
+    text: &str,
+    parent: &Element,
+    tag: &str,
+    value: f64,
+) -> Result<Option<(Span, String)>, NumberEditError> {
+    let child = parent
+        .children_named(tag)
+        .next()
+        .ok_or(NumberEditError::Missing)?;
+    match child.text_span {
+        Some(span) if child.text_is_plain => {
+            let same = text[span.start..span.end].trim().parse::<f64>().ok() == Some(value);
+            Ok((!same).then(|| (span, format_number(value))))
+        }
+        _ => Err(NumberEditError::NotPlain(child.value_span())),
+    }
 }
 
 /// `text` with each span replaced by its new text (spans must not overlap).

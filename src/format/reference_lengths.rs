@@ -1,6 +1,6 @@
 //! A reference musculotendon lengths file, `muscle,exercise,musculotendon_length_m`: another
 //! model's lengths of the same muscles at the same exercises, for the fit's rescaled starting
-//! point (design §4.7; `models/reference/` has the thesis's).
+//! point (docs/method.md §7; `models/reference/` has the thesis's).
 
 use super::table::{self, read_table};
 use crate::diagnostic::{Diagnostics, Severity, SourceFile, Span, expected_one_of};

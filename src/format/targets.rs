@@ -1,5 +1,5 @@
 //! The targets file: one row per exercise, `exercise,protocol,force_n,elevation_rad,
-//! protraction_rad` and an optional `weight` (design §4.6).
+//! protraction_rad` and an optional `weight` (docs/method.md §6).
 
 use super::table::{self, read_table};
 use crate::diagnostic::{Diagnostics, SourceFile, Span, expected_one_of};

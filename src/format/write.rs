@@ -23,7 +23,9 @@ pub fn format_number(x: f64) -> String {
     plain
 }
 
-fn escape(s: &str) -> String {
+/// `s` as XML (or HTML) text or attribute value: the five special characters as entities, and
+/// newlines and tabs as character references.
+pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {

@@ -761,8 +761,8 @@ pub(crate) fn settle_obstacles(doc: &mut Document, quadrants: &Quadrants, diags:
         }
         b.mass_center.get_or_insert(Spanned::bare([0.0; 3]));
     }
-    let mut scratch = Diagnostics::default();
-    let Some(model) = crate::model::compile(&kinematic, &mut scratch) else {
+    let mut kinematic_only = Diagnostics::default();
+    let Some(model) = crate::model::compile(&kinematic, &mut kinematic_only) else {
         diags.warning(Span::at(0), "the imported model does not compile, so obstacle placement and wrap senses were not worked out; validate the output");
         return;
     };

@@ -1,4 +1,4 @@
-//! The angle measures of a protocol (design §4.6): atan2(v·toward, v·zero), v from one marker
+//! The angle measures of a protocol (docs/method.md §6): atan2(v·toward, v·zero), v from one marker
 //! to another in the ground frame, optionally relative to the solved default pose.
 
 use super::forward::Frames;

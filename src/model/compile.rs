@@ -771,170 +771,183 @@ impl Compiler {
         let Some(set) = &d.muscles else {
             return Vec::new();
         };
-        let max_stress = set.max_stress.as_ref();
-        if let Some(s) = max_stress {
+        if let Some(s) = &set.max_stress {
             self.positive(s, "<Muscles>: max_stress", "Pa");
         }
         if let Some(s) = &set.tendon_strain_at_fom {
             self.strain(s, "<Muscles>");
         }
-        set.muscles
-            .iter()
-            .map(|m| {
-                let what = format!("muscle '{}'", m.name.value);
-                let mut ok = true;
-                if let Some(s) = &m.max_stress {
-                    ok &= self.positive(s, &format!("{what}: max_stress"), "Pa");
-                }
-                if let Some(s) = &m.tendon_strain_at_fom {
-                    ok &= self.strain(s, &what);
-                }
-                let mut points = Vec::new();
-                let mut obstacle = None;
-                let mut bodies = Vec::new();
-                for e in &m.path {
-                    let w = format!("{what}: <{}>", e.element_name());
-                    match e {
-                        doc::PathElement::Origin(p)
-                        | doc::PathElement::ViaPoint(p)
-                        | doc::PathElement::Insertion(p) => {
-                            match self.resolve("body", Table::Bodies, &p.body, &w) {
-                                Some(body) => {
-                                    bodies.push(body);
-                                    points.push(Attachment {
-                                        body,
-                                        location: vec3(&p.location),
-                                    });
-                                }
-                                None => ok = false,
-                            }
-                        }
-                        doc::PathElement::Cylinder(c) => {
-                            obstacle = self
-                                .cylinder(c, &w)
-                                .map(|c| (points.len().saturating_sub(1), Obstacle::Cylinder(c)));
-                            ok &= obstacle.is_some();
-                        }
-                        doc::PathElement::DoubleCylinder(dc) => {
-                            let u = self.cylinder(&dc.u_cylinder, &format!("{w}: <UCylinder>"));
-                            let v = self.cylinder(&dc.v_cylinder, &format!("{w}: <VCylinder>"));
-                            obstacle = match (u, v) {
-                                (Some(u), Some(v)) => Some((
-                                    points.len().saturating_sub(1),
-                                    Obstacle::DoubleCylinder { u, v },
-                                )),
-                                _ => None,
-                            };
-                            ok &= obstacle.is_some();
-                        }
-                        doc::PathElement::Sphere(s) => {
-                            let frame = self.frame(&s.body, &s.location, &s.orientation, &w);
-                            let r = self.positive(&s.radius, &format!("{w}: radius"), "m");
-                            obstacle = frame.filter(|_| r).map(|frame| {
-                                (
-                                    points.len().saturating_sub(1),
-                                    Obstacle::Sphere {
-                                        frame,
-                                        radius: s.radius.value,
-                                    },
-                                )
-                            });
-                            ok &= obstacle.is_some();
-                        }
-                        doc::PathElement::Stub(s) => {
-                            let frame = self.frame(&s.body, &s.location, &s.orientation, &w);
-                            let r = self.positive(&s.radius, &format!("{w}: radius"), "m");
-                            let l = s
-                                .length
-                                .as_ref()
-                                .is_none_or(|l| self.positive(l, &format!("{w}: length"), "m"));
-                            obstacle = frame.filter(|_| r && l).map(|frame| {
-                                (
-                                    points.len().saturating_sub(1),
-                                    Obstacle::Stub {
-                                        frame,
-                                        radius: s.radius.value,
-                                        length: s.length.as_ref().map(|l| l.value),
-                                        sense: Self::sense(s.wrap.value),
-                                    },
-                                )
-                            });
-                            ok &= obstacle.is_some();
-                        }
+        set.muscles.iter().map(|m| self.muscle(d, set, m)).collect()
+    }
+
+    /// One muscle, its values falling back to the set's defaults, then the model's.
+    fn muscle(
+        &mut self,
+        d: &doc::Document,
+        set: &doc::MuscleSet,
+        m: &doc::Muscle,
+    ) -> Option<Muscle> {
+        let what = format!("muscle '{}'", m.name.value);
+        let mut ok = true;
+        if let Some(s) = &m.max_stress {
+            ok &= self.positive(s, &format!("{what}: max_stress"), "Pa");
+        }
+        if let Some(s) = &m.tendon_strain_at_fom {
+            ok &= self.strain(s, &what);
+        }
+        let path = self.muscle_path(d, m, &what);
+        ok &= path.is_some();
+        let lom = self.parameter(
+            &m.optimal_fiber_length,
+            &format!("{what}: optimal_fiber_length"),
+        );
+        let lst = self.parameter(
+            &m.tendon_slack_length,
+            &format!("{what}: tendon_slack_length"),
+        );
+        let strength = self.strength(m, &what);
+        let pennation = m.pennation_angle.as_ref().map_or(0.0, |p| p.value);
+        if let Some(p) = &m.pennation_angle
+            && !(0.0..std::f64::consts::FRAC_PI_2).contains(&p.value)
+        {
+            self.d.error(
+                p.span,
+                format!(
+                    "{what}: pennation_angle must be in [0, π/2) rad, found {}",
+                    p.value
+                ),
+            );
+            ok = false;
+        }
+        let curves = m
+            .curves
+            .as_ref()
+            .or(set.curves.as_ref())
+            .map_or(doc::CurveSet::Thesis, |c| c.value);
+        let tendon = m
+            .tendon
+            .as_ref()
+            .or(set.tendon.as_ref())
+            .map_or(doc::TendonModel::Compliant, |t| t.value);
+        Some(Muscle {
+            name: m.name.value.clone(),
+            path: path?,
+            optimal_fiber_length: lom?,
+            tendon_slack_length: lst?,
+            strength: strength?,
+            max_stress: m
+                .max_stress
+                .as_ref()
+                .or(set.max_stress.as_ref())
+                .map_or(DEFAULT_MAX_STRESS, |s| s.value),
+            curves,
+            tendon_strain_at_fom: m
+                .tendon_strain_at_fom
+                .as_ref()
+                .or(set.tendon_strain_at_fom.as_ref())
+                .map_or(DEFAULT_TENDON_STRAIN_AT_FOM, |s| s.value),
+            tendon,
+            pennation_angle: pennation,
+        })
+        .filter(|_| ok)
+    }
+
+    /// A muscle's path: its points with their bodies resolved, and its obstacle placed after
+    /// the point before it. Every element is checked, so each problem is reported.
+    fn muscle_path(
+        &mut self,
+        d: &doc::Document,
+        m: &doc::Muscle,
+        what: &str,
+    ) -> Option<MusclePath> {
+        let mut ok = true;
+        let mut points = Vec::new();
+        let mut obstacle = None;
+        for e in &m.path {
+            let w = format!("{what}: <{}>", e.element_name());
+            match e {
+                doc::PathElement::Origin(p)
+                | doc::PathElement::ViaPoint(p)
+                | doc::PathElement::Insertion(p) => {
+                    match self.resolve("body", Table::Bodies, &p.body, &w) {
+                        Some(body) => points.push(Attachment {
+                            body,
+                            location: vec3(&p.location),
+                        }),
+                        None => ok = false,
                     }
                 }
-                if ok && bodies.windows(2).all(|w| w[0] == w[1]) && !bodies.is_empty() {
-                    self.d.warning(
-                        m.name.span,
-                        format!(
-                            "{what}: the whole path is on body '{}', so its length never changes",
-                            d.bodies[bodies[0]].name.value
-                        ),
-                    );
+                _ => {
+                    obstacle = self
+                        .obstacle(e, &w)
+                        .map(|o| (points.len().saturating_sub(1), o));
+                    ok &= obstacle.is_some();
                 }
-                let lom = self.parameter(
-                    &m.optimal_fiber_length,
-                    &format!("{what}: optimal_fiber_length"),
-                );
-                let lst = self.parameter(
-                    &m.tendon_slack_length,
-                    &format!("{what}: tendon_slack_length"),
-                );
-                let strength = match (&m.volume, &m.max_isometric_force) {
-                    (Some(v), None) => self
-                        .positive(v, &format!("{what}: volume"), "m³")
-                        .then_some(Strength::Volume(v.value)),
-                    (None, Some(f)) => self
-                        .positive(f, &format!("{what}: max_isometric_force"), "N")
-                        .then_some(Strength::MaxIsometricForce(f.value)),
-                    _ => None, // reported by the reader
-                };
-                let pennation = m.pennation_angle.as_ref().map_or(0.0, |p| p.value);
-                if let Some(p) = &m.pennation_angle
-                    && !(0.0..std::f64::consts::FRAC_PI_2).contains(&p.value)
-                {
-                    self.d.error(
-                        p.span,
-                        format!(
-                            "{what}: pennation_angle must be in [0, π/2) rad, found {}",
-                            p.value
-                        ),
-                    );
-                    ok = false;
-                }
-                let curves = m
-                    .curves
-                    .as_ref()
-                    .or(set.curves.as_ref())
-                    .map_or(doc::CurveSet::Thesis, |c| c.value);
-                let tendon = m
-                    .tendon
-                    .as_ref()
-                    .or(set.tendon.as_ref())
-                    .map_or(doc::TendonModel::Compliant, |t| t.value);
-                Some(Muscle {
-                    name: m.name.value.clone(),
-                    path: MusclePath { points, obstacle },
-                    optimal_fiber_length: lom?,
-                    tendon_slack_length: lst?,
-                    strength: strength?,
-                    max_stress: m
-                        .max_stress
-                        .as_ref()
-                        .or(max_stress)
-                        .map_or(DEFAULT_MAX_STRESS, |s| s.value),
-                    curves,
-                    tendon_strain_at_fom: m
-                        .tendon_strain_at_fom
-                        .as_ref()
-                        .or(set.tendon_strain_at_fom.as_ref())
-                        .map_or(DEFAULT_TENDON_STRAIN_AT_FOM, |s| s.value),
-                    tendon,
-                    pennation_angle: pennation,
+            }
+        }
+        if ok
+            && let Some(first) = points.first()
+            && points.iter().all(|p| p.body == first.body)
+        {
+            self.d.warning(
+                m.name.span,
+                format!(
+                    "{what}: the whole path is on body '{}', so its length never changes",
+                    d.bodies[first.body].name.value
+                ),
+            );
+        }
+        ok.then_some(MusclePath { points, obstacle })
+    }
+
+    /// A path's obstacle (`e` is not a path point).
+    fn obstacle(&mut self, e: &doc::PathElement, w: &str) -> Option<Obstacle> {
+        match e {
+            doc::PathElement::Origin(_)
+            | doc::PathElement::ViaPoint(_)
+            | doc::PathElement::Insertion(_) => None,
+            doc::PathElement::Cylinder(c) => self.cylinder(c, w).map(Obstacle::Cylinder),
+            doc::PathElement::DoubleCylinder(dc) => {
+                let u = self.cylinder(&dc.u_cylinder, &format!("{w}: <UCylinder>"));
+                let v = self.cylinder(&dc.v_cylinder, &format!("{w}: <VCylinder>"));
+                Some(Obstacle::DoubleCylinder { u: u?, v: v? })
+            }
+            doc::PathElement::Sphere(s) => {
+                let frame = self.frame(&s.body, &s.location, &s.orientation, w);
+                let r = self.positive(&s.radius, &format!("{w}: radius"), "m");
+                frame.filter(|_| r).map(|frame| Obstacle::Sphere {
+                    frame,
+                    radius: s.radius.value,
                 })
-                .filter(|_| ok)
-            })
-            .collect()
+            }
+            doc::PathElement::Stub(s) => {
+                let frame = self.frame(&s.body, &s.location, &s.orientation, w);
+                let r = self.positive(&s.radius, &format!("{w}: radius"), "m");
+                let l = s
+                    .length
+                    .as_ref()
+                    .is_none_or(|l| self.positive(l, &format!("{w}: length"), "m"));
+                frame.filter(|_| r && l).map(|frame| Obstacle::Stub {
+                    frame,
+                    radius: s.radius.value,
+                    length: s.length.as_ref().map(|l| l.value),
+                    sense: Self::sense(s.wrap.value),
+                })
+            }
+        }
+    }
+
+    /// Where the muscle's Fom comes from: its volume or a force given directly.
+    fn strength(&mut self, m: &doc::Muscle, what: &str) -> Option<Strength> {
+        match (&m.volume, &m.max_isometric_force) {
+            (Some(v), None) => self
+                .positive(v, &format!("{what}: volume"), "m³")
+                .then_some(Strength::Volume(v.value)),
+            (None, Some(f)) => self
+                .positive(f, &format!("{what}: max_isometric_force"), "N")
+                .then_some(Strength::MaxIsometricForce(f.value)),
+            _ => None, // reported by the reader
+        }
     }
 
     fn strain(&mut self, s: &Spanned<f64>, what: &str) -> bool {

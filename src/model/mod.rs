@@ -11,7 +11,7 @@ pub use inertia::{check_inertia, combined_inertia};
 use crate::format::document::{CurveSet, Effort, TendonModel};
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
-/// Default specific tension σ, Pa (design §3; the thesis's 330 kPa).
+/// Default specific tension σ, Pa (docs/method.md §4; the thesis's 330 kPa).
 pub const DEFAULT_MAX_STRESS: f64 = 330_000.0;
 /// Default tendon strain at Fom for the `thesis` linear tendon (`thesis/CHECKS.md` §5).
 pub const DEFAULT_TENDON_STRAIN_AT_FOM: f64 = 0.0335;
@@ -193,6 +193,61 @@ pub struct Parameter {
     pub value: f64,
     pub min: Option<f64>,
     pub max: Option<f64>,
+}
+
+/// A muscle length parameter the fit can change: Lom or Lst.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum MuscleParameter {
+    OptimalFiberLength,
+    TendonSlackLength,
+}
+
+impl MuscleParameter {
+    /// Both, in the order the fit lists them.
+    pub const ALL: [MuscleParameter; 2] = [
+        MuscleParameter::OptimalFiberLength,
+        MuscleParameter::TendonSlackLength,
+    ];
+
+    /// Its element in the model file (`<optimal_fiber_length>`, `<tendon_slack_length>`).
+    pub fn element_name(self) -> &'static str {
+        match self {
+            MuscleParameter::OptimalFiberLength => "optimal_fiber_length",
+            MuscleParameter::TendonSlackLength => "tendon_slack_length",
+        }
+    }
+
+    /// Its short name on the command line: `lom`, `lst`.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            MuscleParameter::OptimalFiberLength => "lom",
+            MuscleParameter::TendonSlackLength => "lst",
+        }
+    }
+
+    pub fn of(self, m: &Muscle) -> &Parameter {
+        match self {
+            MuscleParameter::OptimalFiberLength => &m.optimal_fiber_length,
+            MuscleParameter::TendonSlackLength => &m.tendon_slack_length,
+        }
+    }
+
+    pub fn of_mut(self, m: &mut Muscle) -> &mut Parameter {
+        match self {
+            MuscleParameter::OptimalFiberLength => &mut m.optimal_fiber_length,
+            MuscleParameter::TendonSlackLength => &mut m.tendon_slack_length,
+        }
+    }
+}
+
+impl std::str::FromStr for MuscleParameter {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        MuscleParameter::ALL
+            .into_iter()
+            .find(|p| p.symbol() == s)
+            .ok_or_else(|| format!("expected `lom` or `lst`, found `{s}`"))
+    }
 }
 
 /// Where a muscle's maximal isometric force comes from.

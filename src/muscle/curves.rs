@@ -2,12 +2,12 @@
 //! force–strain f_T(ε), all normalised by Fom, with their derivatives.
 //!
 //! - `thesis`: what the thesis's model evidently used, identified from its own tables
-//!   (shared/thesis/CHECKS.md §5–6): f_L through the points of the thesis's empirical curve
-//!   (`fl_empirical_curve.csv`, copied below) by a monotone (PCHIP, Fritsch–Carlson) cubic,
+//!   (Tables 6–8, Appendices A and C; docs/method.md §4): f_L through the points of the thesis's empirical curve
+//!   (copied below) by a monotone (PCHIP, Fritsch–Carlson) cubic,
 //!   extended beyond 0.400–1.225 linearly with the end slopes and clipped at 0 (zero below
 //!   ≈0.381 and above ≈1.494; C¹ at the data ends); f_P = 0.01·e^{10(l̃−1)}; a linear tendon with
 //!   strain ε₀ at Fom (0.0335).
-//! - `thelen2003`: OpenSim's Thelen2003Muscle defaults (shared/reference/opensim/NOTES.md §3):
+//! - `thelen2003`: OpenSim 4.6's Thelen2003Muscle defaults (tested against its curves, tests/data):
 //!   f_L = e^{−(l̃−1)²/0.45}; f_P = (e^{5(l̃−1)/0.6} − 1)/(e⁵ − 1) above l̃ = 1, else 0; an
 //!   exponential toe to 0.33·Fom at strain ε_toe, linear above, 1 at strain 0.04.
 
@@ -15,8 +15,8 @@ use crate::format::document::CurveSet;
 use std::sync::OnceLock;
 
 /// The thesis's empirical active force–length curve: l̃ from 0.400 to 1.225 in steps of 0.025,
-/// f_L (Fom units). Source: shared/thesis/fl_empirical_curve.csv (column f_active_norm_loess),
-/// the smoothed curve through the thesis's 333 activation-1 points (Appendices A and C).
+/// f_L (Fom units): the smoothed (loess) curve through the thesis's 333 activation-1 points of
+/// Appendices A and C.
 const FL_START: f64 = 0.4;
 const FL_STEP: f64 = 0.025;
 const FL_POINTS: [f64; 34] = [
@@ -204,7 +204,7 @@ mod tests {
             let l = FL_START + FL_STEP * k as f64;
             assert!((THESIS.active(l).0 - f).abs() < 1e-12, "{l}");
         }
-        // Zero below ≈0.381 and above ≈1.494 (design §4.4).
+        // Zero below ≈0.381 and above ≈1.494 (docs/method.md §4).
         let zero_low = FL_START - FL_POINTS[0] / fl_knot_slopes()[0];
         let zero_high = 1.225 - FL_POINTS[33] / fl_knot_slopes()[33];
         assert!((zero_low - 0.381).abs() < 0.001, "{zero_low}");

@@ -1,6 +1,6 @@
 //! How the equilibrium tendon force of a unit at a fixed musculotendon length moves with its
 //! optimal fibre length Lom and tendon slack length Lst: the partial derivatives the fit's
-//! gradient is made of (design §4.7: by the envelope theorem the maximal exercise force moves
+//! gradient is made of (docs/method.md §7: by the envelope theorem the maximal exercise force moves
 //! with a parameter as its partial derivative at the optimal posture, and the exercise force is
 //! Σ gain·force with gains that do not depend on the parameters).
 //!

@@ -35,7 +35,10 @@ pub fn planar_wrap(p: Vector2<f64>, s: Vector2<f64>, r: f64, sense: f64) -> Opti
     if dp < on || ds < on {
         return None;
     }
-    let (dp, ds) = (dp.max(r), ds.max(r));
+    // Snapped onto the surface there: acos(r/d) near d = r turns a rounding error of 1e-16 in d
+    // into 1e-8 rad of tangent angle, which moved a stub's seam point off both its pieces.
+    let snap = |d: f64| if d <= r * (1.0 + 1e-12) { r } else { d };
+    let (dp, ds) = (snap(dp), snap(ds));
     let beta_p = (r / dp).min(1.0).acos();
     let beta_s = (r / ds).min(1.0).acos();
     let phi_q = p.y.atan2(p.x) + sense * beta_p;

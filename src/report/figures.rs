@@ -14,6 +14,17 @@ use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write;
 
+/// A figure the drawing library could not draw (the reason is plotters').
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("cannot draw a figure: {0}")]
+pub struct FigureError(pub String);
+
+impl FigureError {
+    fn drawing(e: impl std::fmt::Display) -> Self {
+        FigureError(e.to_string())
+    }
+}
+
 /// Okabe–Ito: black, orange, sky blue, bluish green, blue, vermillion, reddish purple.
 const PALETTE: [RGBColor; 7] = [
     RGBColor(0, 0, 0),
@@ -55,11 +66,11 @@ impl ForceFigure {
         }
     }
 
-    pub fn svg(&self) -> Result<String, String> {
+    pub fn svg(&self) -> Result<String, FigureError> {
         let mut out = String::new();
         {
             let root = SVGBackend::with_string(&mut out, (960, 480)).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| e.to_string())?;
+            root.fill(&WHITE).map_err(FigureError::drawing)?;
             let n = self.exercises.len();
             let top = self
                 .measured_n
@@ -76,7 +87,7 @@ impl ForceFigure {
                 .x_label_area_size(60)
                 .y_label_area_size(70)
                 .build_cartesian_2d(0f64..n as f64, 0f64..top.max(1.0))
-                .map_err(|e| e.to_string())?;
+                .map_err(FigureError::drawing)?;
             let names = self.exercises.clone();
             chart
                 .configure_mesh()
@@ -95,7 +106,7 @@ impl ForceFigure {
                 .y_desc("force (N)")
                 .x_desc("exercise")
                 .draw()
-                .map_err(|e| e.to_string())?;
+                .map_err(FigureError::drawing)?;
             let groups = 1 + self.simulated_n.len();
             let width = 0.8 / groups as f64;
             let series: Vec<(&str, &Vec<f64>)> = std::iter::once(("measured", &self.measured_n))
@@ -108,7 +119,7 @@ impl ForceFigure {
                         let x0 = k as f64 + 0.1 + g as f64 * width;
                         Rectangle::new([(x0, 0.0), (x0 + width, v)], colour.filled())
                     }))
-                    .map_err(|e| e.to_string())?
+                    .map_err(FigureError::drawing)?
                     .label(*label)
                     .legend(move |(x, y)| {
                         Rectangle::new([(x, y - 5), (x + 10, y + 5)], colour.filled())
@@ -120,8 +131,8 @@ impl ForceFigure {
                 .background_style(WHITE.mix(0.9))
                 .border_style(BLACK)
                 .draw()
-                .map_err(|e| e.to_string())?;
-            root.present().map_err(|e| e.to_string())?;
+                .map_err(FigureError::drawing)?;
+            root.present().map_err(FigureError::drawing)?;
         }
         Ok(out)
     }
@@ -157,7 +168,7 @@ impl MuscleFigure {
         }
     }
 
-    pub fn svg(&self) -> Result<String, String> {
+    pub fn svg(&self) -> Result<String, FigureError> {
         let (nm, ne) = (self.muscles.len(), self.exercises.len());
         let (min, max) = self
             .values
@@ -171,7 +182,7 @@ impl MuscleFigure {
         {
             let root =
                 SVGBackend::with_string(&mut out, (960, 120 + 24 * nm as u32)).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| e.to_string())?;
+            root.fill(&WHITE).map_err(FigureError::drawing)?;
             let mut chart = ChartBuilder::on(&root)
                 .caption(
                     format!("{} ({})", self.title, self.quantity),
@@ -181,7 +192,7 @@ impl MuscleFigure {
                 .x_label_area_size(40)
                 .y_label_area_size(80)
                 .build_cartesian_2d(0f64..ne as f64, 0f64..nm as f64)
-                .map_err(|e| e.to_string())?;
+                .map_err(FigureError::drawing)?;
             let (muscles, exercises) = (self.muscles.clone(), self.exercises.clone());
             let centre = |x: f64| (x - x.floor() - 0.5).abs() < 1e-9;
             chart
@@ -210,7 +221,7 @@ impl MuscleFigure {
                     }
                 })
                 .draw()
-                .map_err(|e| e.to_string())?;
+                .map_err(FigureError::drawing)?;
             for (i, row) in self.values.iter().enumerate() {
                 let y = (nm - 1 - i) as f64;
                 for (k, &v) in row.iter().enumerate() {
@@ -224,7 +235,7 @@ impl MuscleFigure {
                             [(k as f64, y), (k as f64 + 1.0, y + 1.0)],
                             colour.filled(),
                         )))
-                        .map_err(|e| e.to_string())?;
+                        .map_err(FigureError::drawing)?;
                     let ink = if t > 0.55 { WHITE } else { BLACK };
                     chart
                         .draw_series(std::iter::once(Text::new(
@@ -232,10 +243,10 @@ impl MuscleFigure {
                             (k as f64 + 0.3, y + 0.7),
                             ("sans-serif", 12).into_font().color(&ink),
                         )))
-                        .map_err(|e| e.to_string())?;
+                        .map_err(FigureError::drawing)?;
                 }
             }
-            root.present().map_err(|e| e.to_string())?;
+            root.present().map_err(FigureError::drawing)?;
         }
         Ok(out)
     }
@@ -275,7 +286,7 @@ pub struct Anatomy {
 }
 
 impl Anatomy {
-    /// From the model's angle measures, which define them (design §4.6: elevation is
+    /// From the model's angle measures, which define them (docs/method.md §6: elevation is
     /// atan2(v·up, v·lateral), protraction atan2(v·anterior, v·lateral)); without protocols,
     /// OpenSim's convention (x anterior, y up, z to the right).
     pub fn of(model: &Model) -> Self {

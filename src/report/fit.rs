@@ -3,9 +3,10 @@
 //! model's simulate tables).
 
 use crate::fit::Fit;
-use crate::fit::objective::{Kind, variables};
+use crate::fit::objective::variables;
 use crate::fit::rescale::Rescaling;
 use crate::model::Model;
+use crate::model::MuscleParameter;
 use crate::simulation::{Simulation, error_pct};
 use std::fmt::Write;
 
@@ -14,15 +15,15 @@ fn at_bound(x: f64, min: f64, max: f64) -> bool {
     x <= min || x >= max
 }
 
-fn key(kind: Kind) -> &'static str {
+fn key(kind: MuscleParameter) -> &'static str {
     match kind {
-        Kind::OptimalFiberLength => "optimal_fiber_length_m",
-        Kind::TendonSlackLength => "tendon_slack_length_m",
+        MuscleParameter::OptimalFiberLength => "optimal_fiber_length_m",
+        MuscleParameter::TendonSlackLength => "tendon_slack_length_m",
     }
 }
 
 /// Whether `kind` of muscle `muscle` was fitted, and if so whether it ended on a bound.
-fn fitted_at_bound(f: &Fit, muscle: usize, kind: Kind) -> Option<bool> {
+fn fitted_at_bound(f: &Fit, muscle: usize, kind: MuscleParameter) -> Option<bool> {
     f.variables
         .iter()
         .zip(&f.outcome.x)
@@ -30,7 +31,7 @@ fn fitted_at_bound(f: &Fit, muscle: usize, kind: Kind) -> Option<bool> {
         .map(|(v, x)| at_bound(*x, v.min, v.max))
 }
 
-/// The fit's JSON (issue 6): `simulate`'s JSON of the final state plus the initial error, the
+/// The fit's JSON: `simulate`'s JSON of the final state plus the initial error, the
 /// runs, convergence, and every muscle's parameters (a parameter not fitted has
 /// `"fitted_parameter": false` and its fitted value equal to its initial one).
 pub fn to_json_value(initial_model: &Model, f: &Fit) -> serde_json::Value {
@@ -179,7 +180,7 @@ fn mean_fibre(s: &Simulation, muscle: usize) -> f64 {
         / s.exercises.len().max(1) as f64
 }
 
-/// The rescaled start (design §4.7): per muscle the ratio of its musculotendon lengths to the
+/// The rescaled start (docs/method.md §7): per muscle the ratio of its musculotendon lengths to the
 /// reference's and the start's parameters.
 fn rescaled_start(o: &mut String, initial_model: &Model, r: &Rescaling) {
     let _ = writeln!(
@@ -303,7 +304,7 @@ pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
     );
     for (i, m) in f.model.muscles.iter().enumerate() {
         let init = &initial_model.muscles[i];
-        let mark = |kind: Kind| {
+        let mark = |kind: MuscleParameter| {
             if fitted_at_bound(f, i, kind) == Some(true) {
                 "*"
             } else {
@@ -316,10 +317,10 @@ pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
             m.name,
             init.optimal_fiber_length.value,
             m.optimal_fiber_length.value,
-            mark(Kind::OptimalFiberLength),
+            mark(MuscleParameter::OptimalFiberLength),
             init.tendon_slack_length.value,
             m.tendon_slack_length.value,
-            mark(Kind::TendonSlackLength),
+            mark(MuscleParameter::TendonSlackLength),
             init.max_isometric_force(),
             m.max_isometric_force()
         );

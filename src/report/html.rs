@@ -1,8 +1,9 @@
 //! The HTML report: `index.html` with the figures (SVG files beside it, referenced by name) and
 //! the thesis-format tables, self-contained (no scripts, fonts or anything else from a network).
 
-use super::figures::{ForceFigure, MuscleFigure, View, model_view};
+use super::figures::{FigureError, ForceFigure, MuscleFigure, View, model_view};
 use super::simulation::to_tables;
+use crate::format::write::escape;
 use crate::model::Model;
 use crate::simulation::Simulation;
 use serde::Serialize;
@@ -26,7 +27,7 @@ pub struct FigureData {
 }
 
 /// The files of a report: (file name, contents), `index.html` first; and the figures' data.
-pub fn report(scenarios: &[Scenario]) -> Result<(Vec<(String, String)>, FigureData), String> {
+pub fn report(scenarios: &[Scenario]) -> Result<(Vec<(String, String)>, FigureData), FigureError> {
     let forces = ForceFigure::new(
         &scenarios
             .iter()
@@ -74,7 +75,7 @@ pub fn report(scenarios: &[Scenario]) -> Result<(Vec<(String, String)>, FigureDa
                 }),
             ),
         ];
-        let _ = writeln!(body, "<h2>Scenario: {}</h2>", esc(s.name));
+        let _ = writeln!(body, "<h2>Scenario: {}</h2>", escape(s.name));
         for (key, title, quantity, value) in per_muscle {
             let figure = MuscleFigure::new(title, quantity, m, s.simulation, value);
             let file = format!("{}_{key}.svg", s.name);
@@ -82,7 +83,7 @@ pub fn report(scenarios: &[Scenario]) -> Result<(Vec<(String, String)>, FigureDa
             let _ = writeln!(
                 body,
                 "<h3>{title} per muscle and exercise ({quantity})</h3>\n<img src=\"{file}\" alt=\"{title}, {}\">",
-                esc(s.name)
+                escape(s.name)
             );
             muscles.push((format!("{}_{key}", s.name), figure));
         }
@@ -97,8 +98,8 @@ pub fn report(scenarios: &[Scenario]) -> Result<(Vec<(String, String)>, FigureDa
                 let _ = writeln!(
                     body,
                     "<img src=\"{file}\" alt=\"{} at {}, {} view\">",
-                    esc(s.name),
-                    esc(&e.exercise),
+                    escape(s.name),
+                    escape(&e.exercise),
                     view.name()
                 );
             }
@@ -106,25 +107,18 @@ pub fn report(scenarios: &[Scenario]) -> Result<(Vec<(String, String)>, FigureDa
         let _ = writeln!(
             body,
             "</div>\n<h3>Tables</h3>\n<pre>{}</pre>",
-            esc(&to_tables(m, s.simulation))
+            escape(&to_tables(m, s.simulation))
         );
     }
     let mut index = String::new();
     let _ = writeln!(
         index,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>model-tool report: {}</title>\n<style>\nbody {{ font-family: sans-serif; margin: 2em; color: #111; }}\nimg {{ max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }}\n.views img {{ width: 32%; }}\npre {{ font-size: 12px; overflow-x: auto; background: #f7f7f7; padding: 1em; }}\n</style>\n</head>\n<body>\n<h1>model-tool report: {}</h1>",
-        esc(&scenarios[0].model.name),
-        esc(&scenarios[0].model.name)
+        escape(&scenarios[0].model.name),
+        escape(&scenarios[0].model.name)
     );
     index.push_str(&body);
     index.push_str("</body>\n</html>\n");
     files.insert(0, ("index.html".into(), index));
     Ok((files, FigureData { forces, muscles }))
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }

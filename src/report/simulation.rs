@@ -63,7 +63,7 @@ struct Json<'a> {
     exercises: Vec<JsonExercise<'a>>,
 }
 
-/// The JSON document of design issue 5 (and the base of `fit`'s).
+/// The simulation's JSON document (and the base of `fit`'s).
 pub fn to_json_value(model: &Model, s: &Simulation) -> serde_json::Value {
     let json = Json {
         model: &s.model,

@@ -60,6 +60,29 @@ pub fn evaluate(model: &Model, q: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>, MusclePat
     (paths.lengths.clone(), ma, paths)
 }
 
+/// Checks every analytic moment arm of `model` at `q` against central differences (h = 1e-6) to
+/// 1e-6 m, skipping paths with an end inside their obstacle; returns the worst difference.
+pub fn assert_moment_arms_match_central_differences(model: &Model, q: &[f64]) -> f64 {
+    let (_, ma, paths) = evaluate(model, q);
+    let mut worst = 0.0f64;
+    for (i, row) in ma.iter().enumerate() {
+        if paths.flags[i].inside_obstacle {
+            continue;
+        }
+        for (j, analytic) in row.iter().enumerate() {
+            let fd = fd_moment_arm(model, q, i, j, 1e-6);
+            let err = (analytic - fd).abs();
+            worst = worst.max(err);
+            assert!(
+                err <= 1e-6,
+                "{} at q = {q:?}, coordinate {j}: analytic {analytic} vs central difference {fd}",
+                model.muscles[i].name
+            );
+        }
+    }
+    worst
+}
+
 /// −∂L_i/∂q_j by central differences.
 pub fn fd_moment_arm(model: &Model, q: &[f64], i: usize, j: usize, h: f64) -> f64 {
     let mut a = q.to_vec();
@@ -93,17 +116,31 @@ pub fn root(rel: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
+/// The `model-tool` binary, to be given arguments (and a directory) by the caller.
+pub fn tool_command() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_model-tool"))
+}
+
 /// Runs `model-tool` with `args` from the project root.
 pub fn tool(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_model-tool"))
+    tool_command()
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap()
 }
 
-/// A fresh, empty scratch directory for one test.
-pub fn scratch_dir(name: &str) -> std::path::PathBuf {
+/// Runs `f` with insta writing to `snapshots/` under the project (`dir` below it, "" for the
+/// top), snapshot names as given.
+pub fn with_snapshots(dir: &str, f: impl FnOnce()) {
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path(root("snapshots").join(dir));
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(f);
+}
+
+/// A fresh, empty directory for one test's files.
+pub fn test_dir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("model-tool-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -215,7 +252,7 @@ pub fn opensim_paths(
     hints: bool,
     tag: &str,
 ) -> Vec<Vec<Option<Peer>>> {
-    let dir = scratch_dir(&format!("opensim-{tag}"));
+    let dir = test_dir(&format!("opensim-{tag}"));
     let file = dir.join("model.osim");
     std::fs::write(&file, osim).unwrap();
     std::fs::write(dir.join("poses.csv"), poses_csv(model, poses)).unwrap();

@@ -1,0 +1,53 @@
+//! The files of a report directory, in the order they are written: the figures and data first,
+//! `index.html` last, so an index never points at a missing file.
+
+use super::figures::FigureError;
+use super::html::{Scenario, report};
+use crate::fit::Fit;
+use crate::model::Model;
+
+/// (file name, contents) of the HTML report of `scenarios`: the SVG figures, then `index.html`.
+pub fn html_files(scenarios: &[Scenario]) -> Result<Vec<(String, String)>, FigureError> {
+    let (mut files, _) = report(scenarios)?;
+    // `report` lists index.html first.
+    files.rotate_left(1);
+    Ok(files)
+}
+
+/// The files of a fit's report directory: the run's tables (`fit.txt`) and JSON (`fit.json`),
+/// the fitted model's exercises (`exercises.csv`) and postures (`poses.csv`), then the HTML
+/// report of the initial model, the rescaled start when the fit took one, and the fitted
+/// model (docs/report.md).
+pub fn fit_files(initial: &Model, fit: &Fit) -> Result<Vec<(String, String)>, FigureError> {
+    let mut scenarios = vec![Scenario {
+        name: "initial",
+        model: initial,
+        simulation: &fit.initial,
+    }];
+    if let Some(r) = &fit.rescaling {
+        scenarios.push(Scenario {
+            name: "rescaled_start",
+            model: &r.model,
+            simulation: &r.simulation,
+        });
+    }
+    scenarios.push(Scenario {
+        name: "fitted",
+        model: &fit.model,
+        simulation: &fit.fitted,
+    });
+    let mut files = vec![
+        ("fit.txt".to_string(), super::fit::to_tables(initial, fit)),
+        ("fit.json".to_string(), super::fit::to_json(initial, fit)),
+        (
+            "exercises.csv".to_string(),
+            super::simulation::to_csv(&fit.model, &fit.fitted),
+        ),
+        (
+            "poses.csv".to_string(),
+            super::simulation::to_poses_csv(&fit.model, &fit.fitted),
+        ),
+    ];
+    files.extend(html_files(&scenarios)?);
+    Ok(files)
+}
