@@ -205,3 +205,83 @@ fn not_an_osim_file_is_an_error() {
             .contains("an OpenSim model file has <OpenSimDocument>")
     );
 }
+
+/// A coordinate range that does not read as two numbers is a warning at its element, and the
+/// coordinate keeps only its default value (a bad token was once dropped without a word).
+#[test]
+fn a_bad_coordinate_range_is_a_positioned_warning() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/osim/unsupported.osim");
+    let good = std::fs::read_to_string(path).unwrap();
+    for (range, expected) in [
+        (
+            "-3 x3",
+            "coordinate 'q': <range>: `x3` is not a number; expected two numbers (min max)",
+        ),
+        (
+            "-3",
+            "coordinate 'q': <range>: 1 numbers; expected two (min max)",
+        ),
+    ] {
+        let text = good.replace("<range>-3 3</range>", &format!("<range>{range}</range>"));
+        let imported = import_osim(&text, &ImportOptions::default()).unwrap();
+        let source = SourceFile::new("bad.osim", text.clone());
+        let found: Vec<String> = imported
+            .diagnostics
+            .items
+            .iter()
+            .filter(|d| d.message.contains("<range>"))
+            .map(|d| source.locate(d).to_string())
+            .collect();
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert!(found[0].starts_with("bad.osim:22:"), "{}", found[0]);
+        assert!(found[0].contains(expected), "{}", found[0]);
+        assert_eq!(
+            imported
+                .diagnostics
+                .items
+                .iter()
+                .filter(|d| d.severity == Severity::Warning && d.message.contains("<range>"))
+                .count(),
+            1
+        );
+        let q = &imported.document.coordinates[0];
+        assert_eq!(
+            (q.min.value, q.max.value),
+            (0.0, 0.0),
+            "the default value only"
+        );
+    }
+}
+
+/// When the imported model does not compile, the obstacles cannot be placed: the warning says so
+/// and gives each reason where the .osim file has it.
+#[test]
+fn why_obstacles_could_not_be_placed_is_shown() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/osim/unsupported.osim");
+    let text = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("<range>-3 3</range>", "<range>1 3</range>");
+    let imported = import_osim(&text, &ImportOptions::default()).unwrap();
+    let source = SourceFile::new("bad.osim", text.clone());
+    let lines: Vec<String> = imported
+        .diagnostics
+        .items
+        .iter()
+        .map(|d| source.locate(d).to_string())
+        .collect();
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.contains("obstacle placement and wrap senses were not worked out")),
+        "{lines:#?}"
+    );
+    let reasons: Vec<&String> = lines
+        .iter()
+        .filter(|l| l.contains("obstacle placement: "))
+        .collect();
+    assert!(!reasons.is_empty(), "{lines:#?}");
+    assert!(
+        reasons.iter().all(|l| l.starts_with("bad.osim:22:")),
+        "{reasons:#?}"
+    );
+}

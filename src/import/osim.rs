@@ -5,7 +5,7 @@
 //! muscle parameters (volume = F0·Lom/σ). Everything else is listed as a warning at its place in
 //! the file — nothing is dropped silently.
 
-use crate::diagnostic::{Diagnostics, Span};
+use crate::diagnostic::{Diagnostics, Severity, Span};
 use crate::format::document::*;
 use crate::format::spanned::{At, Spanned};
 use crate::format::value::{Value, parse_number};
@@ -92,6 +92,35 @@ struct Importer {
 impl Importer {
     fn warn(&mut self, el: &Element, message: impl Into<String>) {
         self.d.warning(el.span, message);
+    }
+
+    /// A coordinate's `<range>`: two numbers, min and max. Anything else is a warning at the
+    /// element, and the coordinate keeps only its default value.
+    fn range(&mut self, r: &Element, coordinate: &str) -> Option<(f64, f64)> {
+        let what = format!("coordinate '{coordinate}': <range>");
+        let mut values = Vec::new();
+        for token in r.text.split_ascii_whitespace() {
+            match parse_number(token) {
+                Ok(v) => values.push(v),
+                Err(reason) => {
+                    self.d.warning(
+                        r.value_span(),
+                        format!("{what}: {reason}; expected two numbers (min max), so the coordinate keeps only its default value"),
+                    );
+                    return None;
+                }
+            }
+        }
+        match values[..] {
+            [min, max] => Some((min, max)),
+            _ => {
+                self.d.warning(
+                    r.value_span(),
+                    format!("{what}: {} numbers; expected two (min max), so the coordinate keeps only its default value", values.len()),
+                );
+                None
+            }
+        }
     }
 
     fn numbers<T: Value>(&mut self, el: &Element, name: &str, what: &str) -> Option<T> {
@@ -411,21 +440,17 @@ impl Importer {
             let default: f64 = self
                 .numbers(c, "default_value", &format!("coordinate '{cname}'"))
                 .unwrap_or(0.0);
-            let range = text(c, "range").map(|r| {
-                r.split_ascii_whitespace()
-                    .filter_map(|t| parse_number(t).ok())
-                    .collect::<Vec<_>>()
-            });
-            let (min, max) = match range.as_deref() {
-                Some([a, b]) => (*a, *b),
-                _ => (default, default),
-            };
+            // Each value spanned where the .osim file has it, so later checks point there.
+            let at = |name: &str| child(c, name).map_or(Span::at(0), |e| e.value_span());
+            let (min, max) = child(c, "range")
+                .and_then(|r| self.range(r, &cname))
+                .unwrap_or((default, default));
             let locked = text(c, "locked") == Some("true");
             coordinates.push(Coordinate {
                 name: s(cname),
-                default: s(default),
-                min: s(min),
-                max: s(max),
+                default: Spanned::new(default, at("default_value")),
+                min: Spanned::new(min, at("range")),
+                max: Spanned::new(max, at("range")),
                 locked: locked.then(|| s(true)),
                 at: At(c.span),
             });
@@ -764,6 +789,14 @@ pub(crate) fn settle_obstacles(doc: &mut Document, quadrants: &Quadrants, diags:
     let mut kinematic_only = Diagnostics::default();
     let Some(model) = crate::model::compile(&kinematic, &mut kinematic_only) else {
         diags.warning(Span::at(0), "the imported model does not compile, so obstacle placement and wrap senses were not worked out; validate the output");
+        // The reasons, each where the .osim file has it.
+        for d in kinematic_only
+            .items
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+        {
+            diags.warning(d.span, format!("obstacle placement: {}", d.message));
+        }
         return;
     };
     let mut frames = Frames::new(&model);
