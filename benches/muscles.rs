@@ -1,5 +1,6 @@
-//! Fibre–tendon equilibrium of the default model's 19 muscles (issue target ≤ 5 µs; OpenSim 4.6
-//! here: 157–199 µs for one equilibrateMuscles), and `simulate` of the 12 exercises (≤ 50 ms).
+//! Fibre–tendon equilibrium of the default model's 19 muscles (target ≤ 5 µs; OpenSim 4.6 on
+//! the same kind of machine: 157–199 µs for one equilibrateMuscles), and `simulate` of the 12
+//! exercises (≤ 50 ms).
 
 use model_tool::kinematics::{ConstraintSolver, Frames};
 use model_tool::muscle::Unit;

@@ -63,8 +63,8 @@ fn mean_fibre_lengths(f: &Fit) -> Vec<(String, f64)> {
         .collect()
 }
 
-/// The goal on antagonists (the thesis's optimum leaned on up to 455 N of passive
-/// force): no inactive muscle's passive force above 5 % of the exercise's active muscle force.
+/// The aim for antagonists (the thesis's optimum leaned on up to 455 N of passive force): no
+/// inactive muscle's passive force above 5 % of the exercise's active muscle force.
 fn passive_share_within_goal(f: &Fit) {
     let worst = largest_inactive_passive_share(f);
     eprintln!(

@@ -150,7 +150,7 @@ fn appendix_a_forces_follow_from_appendix_c_lengths() {
                     report.push_str(&format!(
                         "{set:8} {muscle:8} {ex:10} {e_active:10.4} {e_passive:11.4}{}\n",
                         if known {
-                            "  thesis-inconsistent (CHECKS.md §6)"
+                            "  thesis-inconsistent (Appendices A and C disagree)"
                         } else {
                             ""
                         }

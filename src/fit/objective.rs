@@ -74,7 +74,7 @@ fn active_weight(gain: f64) -> (f64, f64) {
 /// Weight of an inactive muscle's passive force beyond its band, per share of the active force.
 pub const PASSIVE_PENALTY: f64 = 3.0;
 /// The share of the exercise's active muscle force an inactive muscle's passive force may
-/// reach unpenalised (inside the 5 % goal, as the mean band sits inside its must).
+/// reach unpenalised (inside the 5 % aimed at, as the mean band sits inside 0.6–1.4).
 pub const FREE_PASSIVE_SHARE: f64 = 0.04;
 
 /// A peak's share of the cost: √weight, its derivative per variable, and the posture's slide

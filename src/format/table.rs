@@ -38,7 +38,8 @@ impl Table {
 pub fn read_table(source: &SourceFile, diags: &mut Diagnostics) -> Option<Table> {
     let text = &source.text;
     let mut rows: Vec<Row> = Vec::new();
-    let mut at = 0;
+    // A UTF-8 byte-order mark (what spreadsheet programs write) is not part of the first field.
+    let mut at = if text.starts_with('\u{feff}') { 3 } else { 0 };
     while at < text.len() {
         let (row, next) = split_row(text, at, diags);
         let blank = row.fields.len() == 1 && row.fields[0].text.trim().is_empty();
@@ -56,6 +57,15 @@ pub fn read_table(source: &SourceFile, diags: &mut Diagnostics) -> Option<Table>
         return None;
     }
     let header = rows.remove(0);
+    if let Some(separator) = other_separator(&header) {
+        diags.error(
+            Span::at(header.at),
+            format!(
+                "the header is one column holding {separator}s: this file is separated by {separator}s, and model-tool reads comma-separated files; save it as \"CSV (comma delimited)\", or replace each {separator} by a comma"
+            ),
+        );
+        return None;
+    }
     let mut seen: Vec<&str> = Vec::new();
     for h in &header.fields {
         if h.text.trim().is_empty() {
@@ -84,6 +94,18 @@ pub fn read_table(source: &SourceFile, diags: &mut Diagnostics) -> Option<Table>
         header: header.fields,
         rows,
     })
+}
+
+/// The separator a one-column header shows its file uses instead of commas (what spreadsheet
+/// programs write in locales whose decimal mark is a comma).
+fn other_separator(header: &Row) -> Option<&'static str> {
+    let [only] = header.fields.as_slice() else {
+        return None;
+    };
+    [(';', "semicolon"), ('\t', "tab")]
+        .into_iter()
+        .find(|(c, _)| only.text.contains(*c))
+        .map(|(_, name)| name)
 }
 
 /// One row starting at byte `at`: its fields, and where the next row starts.

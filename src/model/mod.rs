@@ -13,7 +13,8 @@ use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
 /// Default specific tension σ, Pa (docs/method.md §4; the thesis's 330 kPa).
 pub const DEFAULT_MAX_STRESS: f64 = 330_000.0;
-/// Default tendon strain at Fom for the `thesis` linear tendon (`thesis/CHECKS.md` §5).
+/// Default tendon strain at Fom for the `thesis` linear tendon (docs/method.md §4: what the
+/// thesis's Appendix C fibre lengths and Table 7 tendons imply).
 pub const DEFAULT_TENDON_STRAIN_AT_FOM: f64 = 0.0335;
 /// Most dependent coordinates a model may have (all constraints together): a rule of the model
 /// that `compile` enforces, so the constraint solve can work on stack arrays of this size.

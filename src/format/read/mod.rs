@@ -59,18 +59,39 @@ struct Shape<'s> {
 }
 
 impl Reader<'_> {
+    /// `None` when `name` is one of `known`; else what to say: that it is one of `other`
+    /// (`other_kind` says what that makes it), or the names it could be (a close one remembered as suggested, so a
+    /// missing required part of that name is not reported again).
+    fn unknown(
+        &mut self,
+        el: &Element,
+        name: &str,
+        known: &[&str],
+        other: &[&str],
+        other_kind: &str,
+    ) -> Option<String> {
+        if known.contains(&name) {
+            return None;
+        }
+        if other.contains(&name) {
+            return Some(format!("`{name}` {other_kind}"));
+        }
+        if let Some(s) = suggestion(name, known.iter().copied()) {
+            self.suggested.insert((el.span.start, s.to_string()));
+        }
+        Some(expected_one_of(name, known))
+    }
+
     /// Reports unknown attributes and children (with suggestions), and text where none belongs.
     fn check_shape(&mut self, el: &Element, what: &str, shape: &Shape, text_allowed: bool) {
         for a in &el.attributes {
-            if !shape.attributes.contains(&a.name.as_str()) {
-                let hint = if shape.children.contains(&a.name.as_str()) {
-                    format!("`{}` is a child element here, not an attribute", a.name)
-                } else {
-                    if let Some(s) = suggestion(&a.name, shape.attributes.iter().copied()) {
-                        self.suggested.insert((el.span.start, s.to_string()));
-                    }
-                    expected_one_of(&a.name, shape.attributes)
-                };
+            if let Some(hint) = self.unknown(
+                el,
+                &a.name,
+                shape.attributes,
+                shape.children,
+                "is a child element here, not an attribute",
+            ) {
                 self.d.error(
                     a.name_span,
                     format!("{what}: unknown attribute `{}`; {hint}", a.name),
@@ -78,15 +99,13 @@ impl Reader<'_> {
             }
         }
         for c in &el.children {
-            if !shape.children.contains(&c.name.as_str()) {
-                let hint = if shape.attributes.contains(&c.name.as_str()) {
-                    format!("`{}` is an attribute here, not a child element", c.name)
-                } else {
-                    if let Some(s) = suggestion(&c.name, shape.children.iter().copied()) {
-                        self.suggested.insert((el.span.start, s.to_string()));
-                    }
-                    expected_one_of(&c.name, shape.children)
-                };
+            if let Some(hint) = self.unknown(
+                el,
+                &c.name,
+                shape.children,
+                shape.attributes,
+                "is an attribute here, not a child element",
+            ) {
                 self.d.error(
                     c.span,
                     format!("{what}: unknown element <{}>; {hint}", c.name),
@@ -259,8 +278,8 @@ impl Reader<'_> {
     fn document(&mut self, root: &Element) -> Option<Document> {
         if root.name != "Model" {
             let msg = if root.name == "OpenSimDocument" {
-                "this is an OpenSim model file (<OpenSimDocument>); model-tool reads its own \
-                 <Model> format (see docs/format.md)"
+                "this is an OpenSim model file (<OpenSimDocument>), not a model-tool model; \
+                 convert it with `model-tool import FILE.osim -o MODEL.xml` (docs/format.md)"
                     .to_string()
             } else {
                 format!("root element is <{}>; expected <Model>", root.name)
