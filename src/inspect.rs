@@ -5,8 +5,10 @@
 //! particular when every coordinate is) the pose is used as given and its constraint residual
 //! reported; listing only some of them is an error.
 
+use crate::diagnostic::{Diagnostic, Span};
 use crate::format::poses::GivenPose;
 use crate::format::write::format_number;
+use crate::kinematics::constraint::TOLERANCE;
 use crate::kinematics::{ConstraintError, ConstraintSolver, Frames};
 use crate::model::Model;
 use crate::path::MusclePaths;
@@ -65,6 +67,7 @@ pub fn inspect(
     let default = [GivenPose {
         label: "default".into(),
         values: vec![None; model.coordinates.len()],
+        value_at: vec![None; model.coordinates.len()],
         at: 0,
     }];
     let poses = poses.unwrap_or(&default);
@@ -133,6 +136,41 @@ pub fn inspect(
         });
     }
     Ok(out)
+}
+
+/// What a user should know about the poses as given: each value outside its coordinate's range
+/// (used as given), and each pose whose constraint residual exceeds the solver's tolerance (its
+/// dependent coordinates were listed, so not solved). Warnings at their place in the poses file.
+pub fn warnings(model: &Model, poses: &[GivenPose], results: &[PoseResult]) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    for (given, result) in poses.iter().zip(results) {
+        for (c, coordinate) in model.coordinates.iter().enumerate() {
+            let Some(v) = given.values[c] else { continue };
+            if v < coordinate.min || v > coordinate.max {
+                out.push(Diagnostic::warning(
+                    Span::at(given.value_at[c].unwrap_or(given.at)),
+                    format!(
+                        "pose '{}': {} = {} is outside its range [{}, {}] rad; used as given",
+                        given.label,
+                        coordinate.name,
+                        format_number(v),
+                        format_number(coordinate.min),
+                        format_number(coordinate.max)
+                    ),
+                ));
+            }
+        }
+        if result.constraint_residual > TOLERANCE {
+            out.push(Diagnostic::warning(
+                Span::at(given.at),
+                format!(
+                    "pose '{}': the contact points are off the constraint surface (residual {:.3e}, tolerance {:.0e}): its dependent coordinates are listed, so they are used as given; leave them out to have them solved",
+                    given.label, result.constraint_residual, TOLERANCE
+                ),
+            ));
+        }
+    }
+    out
 }
 
 /// CSV, one row per pose and muscle: `pose,muscle,length_m,constraint_residual`, `q_<c>` for

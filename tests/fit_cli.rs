@@ -118,11 +118,25 @@ fn the_same_fit_twice_gives_the_same_bytes() {
     assert!(out.status.success());
     let again = std::fs::read_to_string(dir.join("girdle.fitted.xml")).unwrap();
     assert!(again == *text, "the written models differ");
-    // stdout names no paths, so it is byte-identical too.
-    assert!(
-        String::from_utf8(out.stdout).unwrap() == *json,
-        "the reports differ"
-    );
+    // The reports differ only in the provenance's paths (its command line names the model's
+    // copy): the same inputs by their hashes, and everything else the same.
+    let again = String::from_utf8(out.stdout).unwrap();
+    let without = |text: &str| {
+        let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+        v.as_object_mut().unwrap().remove("provenance");
+        serde_json::to_string(&v).unwrap()
+    };
+    assert!(without(&again) == without(json), "the reports differ");
+    let hashes = |text: &str| {
+        let v: serde_json::Value = serde_json::from_str(text).unwrap();
+        v["provenance"]["inputs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|i| i["sha256"].clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(hashes(&again), hashes(json));
 }
 
 #[test]
@@ -197,11 +211,15 @@ fn fit_with_report(name: &str, options: &[&str]) -> (PathBuf, PathBuf, std::proc
 #[test]
 fn params_restarts_and_report_do_what_they_say() {
     let (dir, report, out) = fit_with_report("params", &["--params", "lom", "--restarts", "0"]);
-    // No progress bar or chatter when stderr is not a terminal.
-    assert!(
-        out.stderr.is_empty(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    // No progress bar when stderr is not a terminal: only the paths written.
+    let resolved = |p: PathBuf| p.canonicalize().unwrap().display().to_string();
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        format!(
+            "wrote {}\nwrote {}\n",
+            resolved(dir.join("girdle.fitted.xml")),
+            resolved(report.clone())
+        )
     );
     let fit: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     // No restarts: one run, then polish runs only while the last stopped on its iteration
@@ -316,7 +334,7 @@ fn the_rescaled_start_is_reported_beside_the_model_values() {
 }
 
 #[test]
-fn an_unconverged_fit_writes_nothing_unless_allowed() {
+fn an_unconverged_fit_prints_its_best_point_and_writes_nothing_unless_allowed() {
     let dir = test_dir("unconverged");
     let model = dir.join("girdle.xml");
     let m = model.to_str().unwrap();
@@ -330,15 +348,36 @@ fn an_unconverged_fit_writes_nothing_unless_allowed() {
         "2",
     ];
     let out = tool(&args);
-    assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("did not converge") && err.contains("nothing written"),
-        "{err}"
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "the unconverged fit's own exit code"
     );
+    let err = String::from_utf8_lossy(&out.stderr);
+    // Each phase's iterations, in words, and what to try.
+    for expected in [
+        "error: the fit did not converge: the first run took 2 iterations, 0 restarts 0, the polish ",
+        "(its budget is 80)",
+        "no model is written",
+        "--max-iterations (each run's limit, now 2; the polish gets 40×)",
+        "--restarts (now 0)",
+        "--allow-unconverged writes the best point",
+    ] {
+        assert!(err.contains(expected), "{expected}\n{err}");
+    }
+    // The best point's tables on stdout.
+    let tables = String::from_utf8_lossy(&out.stdout);
+    assert!(tables.contains("best run NOT converged"), "{tables}");
+    assert!(tables.contains("Table 5:"), "{tables}");
+    assert!(!dir.join("girdle.fitted.xml").exists());
+    let out = tool(&[&args[..], &["--format", "json"]].concat());
+    assert_eq!(out.status.code(), Some(3));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["converged"], serde_json::json!(false));
     assert!(!dir.join("girdle.fitted.xml").exists());
     let out = tool(&[&args[..], &["--allow-unconverged"]].concat());
     assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("warning: the fit did not converge"));
     assert!(dir.join("girdle.fitted.xml").exists());
 }
 

@@ -189,21 +189,21 @@ fn not_an_osim_file_is_an_error() {
     )
     .unwrap_err();
     assert!(err.items[0].message.contains("<OpenSimDocument>"));
-    let out = common::tool_command()
-        .args([
-            "import",
-            "models/examples/arm_cylinder.xml",
-            "-o",
-            "/dev/null/x.xml",
-        ])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
+    let dir = common::test_dir("import-not-osim");
+    let written = dir.join("x.xml");
+    let out = common::tool(&[
+        "import",
+        "models/examples/arm_cylinder.xml",
+        "-o",
+        written.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(
         String::from_utf8_lossy(&out.stderr)
             .contains("an OpenSim model file has <OpenSimDocument>")
     );
+    assert!(!written.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// A coordinate range that does not read as two numbers is a warning at its element, and the

@@ -138,11 +138,14 @@ fn browser_renders(dir: &std::path::Path) {
 fn the_figures_draw_the_simulations_values() {
     let m = common::model_file("models/shoulder_girdle.xml");
     let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
-    let (files, data) = report(&[Scenario {
-        name: "initial",
-        model: &m,
-        simulation: &s,
-    }])
+    let (files, data) = report(
+        &[Scenario {
+            name: "initial",
+            model: &m,
+            simulation: &s,
+        }],
+        None,
+    )
     .unwrap();
     assert_eq!(files[0].0, "index.html");
     // The forces figure: every exercise, measured and simulated, in the targets' order.

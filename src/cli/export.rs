@@ -1,4 +1,3 @@
-use super::EXIT_USAGE;
 use model_tool::export::osim::{MuscleClass, Options, Wrap};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -46,6 +45,10 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> ExitCode {
+    let outputs = match super::outputs(&[&args.model], &[&args.output], &[]) {
+        Ok(o) => o,
+        Err(code) => return code,
+    };
     let (model, document, _) = match super::load(&args.model) {
         Ok(m) => m,
         Err(code) => return code,
@@ -87,9 +90,5 @@ pub fn run(args: Args) -> ExitCode {
         },
         To::Csv => model_tool::export::csv::to_csv(&model),
     };
-    if let Err(e) = model_tool::output::write_atomic(&args.output, text.as_bytes()) {
-        eprintln!("{}: error: cannot write: {e}", args.output.display());
-        return ExitCode::from(EXIT_USAGE);
-    }
-    ExitCode::SUCCESS
+    super::emit(outputs, Some(&args.output), &text)
 }

@@ -30,6 +30,12 @@ fn read(path: &PathBuf) -> Result<SourceFile, ExitCode> {
 }
 
 pub fn run(args: Args) -> ExitCode {
+    let mut inputs = vec![args.model.as_path(), args.into.as_path()];
+    inputs.extend(args.map.as_deref());
+    let outputs = match super::outputs(&inputs, &[&args.output], &[]) {
+        Ok(o) => o,
+        Err(code) => return code,
+    };
     let (model, _, _) = match super::load(&args.model) {
         Ok(m) => m,
         Err(code) => return code,
@@ -113,9 +119,5 @@ pub fn run(args: Args) -> ExitCode {
             );
         }
     }
-    if let Err(e) = model_tool::output::write_atomic(&args.output, written.text.as_bytes()) {
-        eprintln!("{}: error: cannot write: {e}", args.output.display());
-        return ExitCode::from(EXIT_USAGE);
-    }
-    ExitCode::SUCCESS
+    super::emit(outputs, Some(&args.output), &written.text)
 }

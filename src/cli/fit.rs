@@ -4,6 +4,7 @@ use model_tool::fit::selection::select;
 use model_tool::fit::{Options, Progress, write_back};
 use model_tool::format::reference_lengths::{ReferenceLength, read_reference_lengths};
 use model_tool::model::MuscleParameter;
+use model_tool::output::Outputs;
 use model_tool::report::directory::fit_files;
 use model_tool::report::fit::{to_json, to_tables};
 use std::path::{Path, PathBuf};
@@ -79,6 +80,7 @@ fn reference_lengths(
     super::read_table_file(path, |source, diags| {
         read_reference_lengths(source, &muscles, exercises, diags)
     })
+    .map(|(r, _)| r)
 }
 
 fn default_output(model: &Path) -> PathBuf {
@@ -90,6 +92,25 @@ fn default_output(model: &Path) -> PathBuf {
 }
 
 pub fn run(args: Args) -> ExitCode {
+    let out = if args.in_place {
+        args.model.clone()
+    } else {
+        args.output
+            .clone()
+            .unwrap_or_else(|| default_output(&args.model))
+    };
+    // Every output checked before the work: none is an input (but --in-place's model), each
+    // can be written.
+    let mut inputs = vec![args.model.as_path(), args.targets.as_path()];
+    inputs.extend(args.rescale.as_deref());
+    let mut outputs = Outputs::new(&inputs);
+    if args.in_place {
+        outputs = outputs.replacing(&args.model);
+    }
+    let mut outputs = match super::checked(outputs, &[&out], args.report.as_deref().as_slice()) {
+        Ok(o) => o,
+        Err(code) => return code,
+    };
     let (model, _, source) = match super::load(&args.model) {
         Ok(m) => m,
         Err(code) => return code,
@@ -140,8 +161,13 @@ pub fn run(args: Args) -> ExitCode {
     let bar = progress_bar(options.restarts + 1);
     let mut report_progress = |p: Progress| {
         if let Some(bar) = &bar {
-            bar.set_position(p.run as u64);
-            bar.set_message(format!("best cost {:.5}", p.best_cost));
+            bar.set_length(p.runs as u64);
+            bar.set_position(p.run as u64 + 1);
+            bar.set_message(format!(
+                "{}best Σ|error| {:.1} %",
+                if p.polishing { "polish, " } else { "" },
+                p.best_total_abs_error_pct
+            ));
         }
     };
     let result = model_tool::fit::fit(
@@ -162,14 +188,23 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    if !fit.outcome.converged && !args.allow_unconverged {
-        eprintln!(
-            "{}: error: the fit did not converge in {} iterations (Σ|error| {:.1} %); nothing written (--allow-unconverged writes it anyway)",
-            args.model.display(),
-            fit.outcome.iterations,
-            fit.fitted.total_abs_error_pct()
-        );
-        return ExitCode::from(1);
+    let provenance = match super::provenance(method_options(&fit, &targets, args.gravity), &inputs)
+    {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
+    let tables = to_tables(&model, &fit);
+    let json = provenance.add_to(&to_json(&model, &fit));
+    let report = match args.format {
+        Format::Table => tables,
+        Format::Json => json,
+    };
+    if !fit.outcome.converged {
+        eprintln!("{}", unconverged(&fit, args.allow_unconverged));
+        if !args.allow_unconverged {
+            print!("{report}");
+            return ExitCode::from(EXIT_UNCONVERGED);
+        }
     }
     let text = match write_back(&source.text, &fit) {
         Ok(t) => t,
@@ -181,37 +216,89 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    let out = if args.in_place {
-        args.model.clone()
-    } else {
-        args.output
-            .clone()
-            .unwrap_or_else(|| default_output(&args.model))
-    };
-    if let Err(e) = model_tool::output::write_atomic(&out, text.as_bytes()) {
-        eprintln!("{}: error: cannot write: {e}", out.display());
+    if let Err(e) = outputs.stage_file(&out, text.as_bytes()) {
+        eprintln!("error: {e}");
         return ExitCode::from(EXIT_USAGE);
     }
-    let tables = to_tables(&model, &fit);
-    let json = to_json(&model, &fit);
     if let Some(dir) = &args.report {
-        let files = match fit_files(&model, &fit) {
+        let files = match fit_files(&model, &fit, Some(&provenance)) {
             Ok(f) => f,
             Err(e) => {
                 eprintln!("error: {e}");
                 return ExitCode::from(1);
             }
         };
-        if let Err(e) = model_tool::output::write_files(dir, &files) {
-            eprintln!("{}: error: cannot write the report: {e}", dir.display());
+        if let Err(e) = outputs.stage_directory(dir, &files) {
+            eprintln!("error: {e}");
             return ExitCode::from(EXIT_USAGE);
         }
     }
-    let report = match args.format {
-        Format::Table => tables,
-        Format::Json => json,
+    let code = super::commit(outputs, true);
+    if code == ExitCode::SUCCESS {
+        print!("{report}");
+    }
+    code
+}
+
+/// The fit's method options in effect, for its provenance.
+fn method_options(
+    fit: &model_tool::fit::Fit,
+    targets: &[model_tool::format::targets::Target],
+    gravity: bool,
+) -> serde_json::Value {
+    let o = &fit.options;
+    serde_json::json!({
+        "gravity": gravity,
+        "fitted_exercises": fit.fitted_exercises.iter().map(|&i| targets[i].exercise.clone()).collect::<Vec<_>>(),
+        "params": o.parameters.iter().map(|p| p.symbol()).collect::<Vec<_>>(),
+        "restarts": o.restarts,
+        "seed": o.seed,
+        "kick": o.kick,
+        "max_iterations": o.solver.max_iterations,
+        "polish_budget": model_tool::fit::POLISH_BUDGET,
+        "polish_segment": model_tool::fit::POLISH_SEGMENT,
+        "start": match o.start {
+            Start::Model => "model",
+            Start::Rescaled(_) => "rescaled",
+        },
+    })
+}
+
+/// Exit code of a fit that did not converge (its best point printed, nothing written).
+pub const EXIT_UNCONVERGED: u8 = 3;
+
+/// What an unconverged fit did, phase by phase, and what to try.
+fn unconverged(fit: &model_tool::fit::Fit, written: bool) -> String {
+    let p = fit.phases();
+    let polish = if p.polish_runs == 0 {
+        "no polish".to_string()
+    } else {
+        format!(
+            "the polish {} iterations in {} runs (its budget is {})",
+            p.polish_iterations, p.polish_runs, p.polish_budget
+        )
     };
-    super::emit(None, &report)
+    format!(
+        "{}: the fit did not converge: the first run took {} iterations, {} restarts {}, {polish}; the best point found (Σ|error| {:.1} %) is printed{}. Try a larger --max-iterations (each run's limit, now {}; the polish gets {}×) or more --restarts (now {}){}",
+        if written { "warning" } else { "error" },
+        p.first_run_iterations,
+        p.restarts,
+        p.restart_iterations,
+        fit.fitted.total_abs_error_pct(),
+        if written {
+            " and written (--allow-unconverged)"
+        } else {
+            ", and no model is written"
+        },
+        fit.options.solver.max_iterations,
+        model_tool::fit::POLISH_BUDGET,
+        fit.options.restarts,
+        if written {
+            ""
+        } else {
+            "; --allow-unconverged writes the best point"
+        }
+    )
 }
 
 /// A bar on stderr counting the solver runs, when stderr is a terminal.

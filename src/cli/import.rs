@@ -18,6 +18,10 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> ExitCode {
+    let outputs = match super::outputs(&[&args.file], &[&args.output], &[]) {
+        Ok(o) => o,
+        Err(code) => return code,
+    };
     let text = match std::fs::read_to_string(&args.file) {
         Ok(t) => t,
         Err(e) => {
@@ -36,7 +40,11 @@ pub fn run(args: Args) -> ExitCode {
             for d in imported.diagnostics.into_sorted() {
                 eprintln!("{}", source.locate(&d));
             }
-            super::emit(Some(&args.output), &write_document(&imported.document))
+            super::emit(
+                outputs,
+                Some(&args.output),
+                &write_document(&imported.document),
+            )
         }
         Err(diags) => {
             for d in diags.into_sorted() {

@@ -1,5 +1,5 @@
 use model_tool::format::poses::read_poses;
-use model_tool::inspect::{inspect, to_csv, to_json};
+use model_tool::inspect::{inspect, to_csv, to_json, warnings};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -26,6 +26,12 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> ExitCode {
+    let mut inputs = vec![args.model.as_path()];
+    inputs.extend(args.poses.as_deref());
+    let outputs = match super::outputs(&inputs, args.output.as_deref().as_slice(), &[]) {
+        Ok(o) => o,
+        Err(code) => return code,
+    };
     let (model, _, _) = match super::load(&args.model) {
         Ok(m) => m,
         Err(code) => return code,
@@ -40,16 +46,21 @@ pub fn run(args: Args) -> ExitCode {
             }
         }
     };
-    let results = match inspect(&model, poses.as_deref()) {
+    let results = match inspect(&model, poses.as_ref().map(|(p, _)| p.as_slice())) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("{}: error: {e}", args.model.display());
             return ExitCode::from(1);
         }
     };
+    if let Some((given, source)) = &poses {
+        for w in warnings(&model, given, &results) {
+            eprintln!("{}", source.locate(&w));
+        }
+    }
     let text = match args.format {
         Format::Csv => to_csv(&model, &results),
         Format::Json => to_json(&model, &results),
     };
-    super::emit(args.output.as_deref(), &text)
+    super::emit(outputs, args.output.as_deref(), &text)
 }

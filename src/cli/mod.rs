@@ -1,4 +1,5 @@
-//! Subcommands. Exit codes: 0 success, 1 the input is invalid or the job failed, 2 usage or I/O.
+//! Subcommands. Exit codes: 0 success, 1 the input is invalid or the job failed, 2 usage or I/O,
+//! 3 a fit that did not converge (its best point printed, no model written).
 
 mod export;
 mod export_params;
@@ -11,6 +12,9 @@ mod simulate;
 mod validate;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use model_tool::output::Outputs;
+use model_tool::report::provenance::Provenance;
+use std::path::Path;
 use std::process::ExitCode;
 
 /// Musculoskeletal models of the human shoulder girdle: validate, inspect, simulate, fit, export.
@@ -92,14 +96,15 @@ pub fn load(
 }
 
 /// Reads a table file (targets, poses, reference lengths) with `read`, printing its problems
-/// at their line and column: exit 2 when the file cannot be read, 1 when it has errors.
+/// at their line and column: exit 2 when the file cannot be read, 1 when it has errors. The
+/// file comes back too, to place later messages about its rows.
 pub fn read_table_file<T>(
     path: &std::path::Path,
     read: impl FnOnce(
         &model_tool::diagnostic::SourceFile,
         &mut model_tool::diagnostic::Diagnostics,
     ) -> Option<T>,
-) -> Result<T, ExitCode> {
+) -> Result<(T, model_tool::diagnostic::SourceFile), ExitCode> {
     let text = std::fs::read_to_string(path).map_err(|e| {
         eprintln!("{}: error: cannot read: {e}", path.display());
         ExitCode::from(EXIT_USAGE)
@@ -110,24 +115,72 @@ pub fn read_table_file<T>(
     for d in diags.into_sorted() {
         eprintln!("{}", source.locate(&d));
     }
-    out.ok_or(ExitCode::from(1))
+    out.map(|t| (t, source)).ok_or(ExitCode::from(1))
 }
 
-/// Prints `text`, or writes it atomically to `output`.
-pub fn emit(output: Option<&std::path::Path>, text: &str) -> ExitCode {
+/// The outputs of a command that reads `inputs`, with the output files `files` and folders
+/// `folders` checked before any work: none may be an input, and each must be writable. A problem
+/// is printed and is exit 2.
+pub fn outputs(inputs: &[&Path], files: &[&Path], folders: &[&Path]) -> Result<Outputs, ExitCode> {
+    checked(Outputs::new(inputs), files, folders)
+}
+
+/// `outputs` with the checks made on a given `Outputs` (`fit --in-place`'s).
+pub fn checked(outputs: Outputs, files: &[&Path], folders: &[&Path]) -> Result<Outputs, ExitCode> {
+    let file_checks = files.iter().map(|f| outputs.check_file(f).map(|_| ()));
+    let folder_checks = folders
+        .iter()
+        .map(|d| outputs.check_directory(d).map(|_| ()));
+    for check in file_checks.chain(folder_checks) {
+        if let Err(e) = check {
+            eprintln!("error: {e}");
+            return Err(ExitCode::from(EXIT_USAGE));
+        }
+    }
+    Ok(outputs)
+}
+
+/// Commits the staged outputs, printing each path written on stderr when `announce`.
+pub fn commit(outputs: Outputs, announce: bool) -> ExitCode {
+    match outputs.commit() {
+        Ok(written) => {
+            if announce {
+                for path in written {
+                    eprintln!("wrote {}", path.display());
+                }
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_USAGE)
+        }
+    }
+}
+
+/// Prints `text`, or stages it for `output` and commits.
+pub fn emit(mut outputs: Outputs, output: Option<&Path>, text: &str) -> ExitCode {
     match output {
         None => {
             print!("{text}");
             ExitCode::SUCCESS
         }
-        Some(path) => match model_tool::output::write_atomic(path, text.as_bytes()) {
-            Ok(()) => ExitCode::SUCCESS,
+        Some(path) => match outputs.stage_file(path, text.as_bytes()) {
+            Ok(()) => commit(outputs, false),
             Err(e) => {
-                eprintln!("{}: error: cannot write: {e}", path.display());
+                eprintln!("error: {e}");
                 ExitCode::from(EXIT_USAGE)
             }
         },
     }
+}
+
+/// The provenance of this run: the command line as given, `options`, the hashes of `inputs`.
+pub fn provenance(options: serde_json::Value, inputs: &[&Path]) -> Result<Provenance, ExitCode> {
+    Provenance::new(std::env::args().collect(), options, inputs).map_err(|e| {
+        eprintln!("error: cannot read an input again to hash it: {e}");
+        ExitCode::from(EXIT_USAGE)
+    })
 }
 
 /// Exit code for usage and I/O problems.

@@ -23,6 +23,12 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> ExitCode {
+    let mut inputs = vec![args.model.as_path(), args.targets.as_path()];
+    inputs.extend(args.fitted.as_deref());
+    let mut outputs = match super::outputs(&inputs, &[], &[&args.output]) {
+        Ok(o) => o,
+        Err(code) => return code,
+    };
     let mut models = vec![("initial", args.model.clone())];
     if let Some(f) = &args.fitted {
         models.push(("fitted", f.clone()));
@@ -54,19 +60,21 @@ pub fn run(args: Args) -> ExitCode {
             simulation,
         })
         .collect();
-    let files = match html_files(&scenarios) {
+    let provenance =
+        match super::provenance(serde_json::json!({ "gravity": args.gravity }), &inputs) {
+            Ok(p) => p,
+            Err(code) => return code,
+        };
+    let files = match html_files(&scenarios, Some(&provenance)) {
         Ok(files) => files,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(1);
         }
     };
-    if let Err(e) = model_tool::output::write_files(&args.output, &files) {
-        eprintln!(
-            "{}: error: cannot write the report: {e}",
-            args.output.display()
-        );
+    if let Err(e) = outputs.stage_directory(&args.output, &files) {
+        eprintln!("error: {e}");
         return ExitCode::from(EXIT_USAGE);
     }
-    ExitCode::SUCCESS
+    super::commit(outputs, true)
 }

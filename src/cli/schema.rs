@@ -10,5 +10,8 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    super::emit(args.output.as_deref(), &json_schema())
+    match super::outputs(&[], args.output.as_deref().as_slice(), &[]) {
+        Ok(outputs) => super::emit(outputs, args.output.as_deref(), &json_schema()),
+        Err(code) => code,
+    }
 }

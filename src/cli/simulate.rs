@@ -39,9 +39,18 @@ pub fn targets(
     super::read_table_file(path, |source, diags| {
         read_targets(source, &protocols, diags)
     })
+    .map(|(t, _)| t)
 }
 
 pub fn run(args: Args) -> ExitCode {
+    let outputs = match super::outputs(
+        &[&args.model, &args.targets],
+        args.output.as_deref().as_slice(),
+        &[],
+    ) {
+        Ok(o) => o,
+        Err(code) => return code,
+    };
     let (model, _, _) = match super::load(&args.model) {
         Ok(m) => m,
         Err(code) => return code,
@@ -59,9 +68,15 @@ pub fn run(args: Args) -> ExitCode {
     };
     let text = match args.format {
         Format::Table => to_tables(&model, &simulation),
-        Format::Json => to_json(&model, &simulation),
+        Format::Json => {
+            let options = serde_json::json!({ "gravity": args.gravity });
+            match super::provenance(options, &[&args.model, &args.targets]) {
+                Ok(p) => p.add_to(&to_json(&model, &simulation)),
+                Err(code) => return code,
+            }
+        }
         Format::Csv => to_csv(&model, &simulation),
         Format::Poses => to_poses_csv(&model, &simulation),
     };
-    super::emit(args.output.as_deref(), &text)
+    super::emit(outputs, args.output.as_deref(), &text)
 }

@@ -70,11 +70,27 @@ impl Default for Options {
 /// Progress, reported after every evaluation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Progress {
-    /// The run under way (0 = the first) and how many there are.
+    /// The run under way (0 = the first), and how many runs there are so far: the first and the
+    /// restarts, then one more for each polish run as it starts.
     pub run: usize,
     pub runs: usize,
-    /// The best cost so far over all runs.
+    /// Whether the run under way is a polish run.
+    pub polishing: bool,
+    /// The best cost so far over all runs, and Σ|error %| over the fitted exercises there.
     pub best_cost: f64,
+    pub best_total_abs_error_pct: f64,
+}
+
+/// How the iterations of a fit were spent: the first run, the restarts, the polish.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Phases {
+    pub first_run_iterations: usize,
+    pub restarts: usize,
+    pub restart_iterations: usize,
+    pub polish_runs: usize,
+    pub polish_iterations: usize,
+    /// The most iterations the polish may take.
+    pub polish_budget: usize,
 }
 
 /// A finished fit: the model with the fitted values, and the simulations before and after.
@@ -96,6 +112,22 @@ pub struct Fit {
 }
 
 impl Fit {
+    /// The iterations of each phase.
+    pub fn phases(&self) -> Phases {
+        let restarts = self.options.restarts.min(self.runs.len().saturating_sub(1));
+        let sum = |runs: &[Outcome]| runs.iter().map(|r| r.iterations).sum();
+        let first = self.runs.first().map_or(0, |r| r.iterations);
+        let polish = self.runs.get(1 + restarts..).unwrap_or(&[]);
+        Phases {
+            first_run_iterations: first,
+            restarts,
+            restart_iterations: sum(self.runs.get(1..1 + restarts).unwrap_or(&[])),
+            polish_runs: polish.len(),
+            polish_iterations: sum(polish),
+            polish_budget: POLISH_BUDGET * self.options.solver.max_iterations,
+        }
+    }
+
     pub fn iterations(&self) -> usize {
         self.runs.iter().map(|r| r.iterations).sum()
     }
@@ -148,6 +180,7 @@ pub fn fit(
     let mut random = XorShift::new(options.seed);
     // The first evaluation that failed: when no evaluation succeeds, the fit fails with it.
     let mut first_error: Option<SimulationError> = None;
+    let mut best_error = f64::INFINITY;
     let mut solve = |start: &[f64], solver: Settings, run: usize, best_cost: f64| {
         let mut run_best = f64::INFINITY;
         minimize(start, &lo, &hi, solver, |x| {
@@ -160,11 +193,20 @@ pub fn fit(
                 }
             };
             let (r, j) = residuals(&work, &exercises, &in_fit, &vars);
-            run_best = run_best.min(0.5 * r.norm_squared());
+            let cost = 0.5 * r.norm_squared();
+            if cost < run_best.min(best_cost) {
+                best_error = fitted
+                    .iter()
+                    .map(|&i| crate::simulation::error_pct(&exercises[i]).abs())
+                    .sum();
+            }
+            run_best = run_best.min(cost);
             progress(Progress {
                 run,
                 runs: runs_total.max(run + 1),
+                polishing: run >= runs_total,
                 best_cost: best_cost.min(run_best),
+                best_total_abs_error_pct: best_error,
             });
             Some((r, j))
         })

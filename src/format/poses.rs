@@ -9,6 +9,8 @@ use crate::diagnostic::{Diagnostics, SourceFile, Span};
 pub struct GivenPose {
     pub label: String,
     pub values: Vec<Option<f64>>,
+    /// Where each listed value stands in the file.
+    pub value_at: Vec<Option<usize>>,
     /// Where the row starts in the file.
     pub at: usize,
 }
@@ -40,12 +42,17 @@ pub fn read_poses(
                     .and_then(|f| table::number(f, name, diags))
             })
             .collect();
+        let value_at = columns
+            .iter()
+            .map(|c| c.and_then(|c| row.fields.get(c)).map(|f| f.at))
+            .collect();
         let label = label
             .and_then(|c| row.fields.get(c))
             .map_or_else(|| (k + 1).to_string(), |f| f.text.clone());
         poses.push(GivenPose {
             label,
             values,
+            value_at,
             at: row.at,
         });
     }

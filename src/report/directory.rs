@@ -3,12 +3,16 @@
 
 use super::figures::FigureError;
 use super::html::{Scenario, report};
+use super::provenance::Provenance;
 use crate::fit::Fit;
 use crate::model::Model;
 
 /// (file name, contents) of the HTML report of `scenarios`: the SVG figures, then `index.html`.
-pub fn html_files(scenarios: &[Scenario]) -> Result<Vec<(String, String)>, FigureError> {
-    let (mut files, _) = report(scenarios)?;
+pub fn html_files(
+    scenarios: &[Scenario],
+    provenance: Option<&Provenance>,
+) -> Result<Vec<(String, String)>, FigureError> {
+    let (mut files, _) = report(scenarios, provenance)?;
     // `report` lists index.html first.
     files.rotate_left(1);
     Ok(files)
@@ -18,7 +22,12 @@ pub fn html_files(scenarios: &[Scenario]) -> Result<Vec<(String, String)>, Figur
 /// the fitted model's exercises (`exercises.csv`) and postures (`poses.csv`), then the HTML
 /// report of the initial model, the rescaled start when the fit took one, and the fitted
 /// model (docs/report.md).
-pub fn fit_files(initial: &Model, fit: &Fit) -> Result<Vec<(String, String)>, FigureError> {
+/// With a `provenance`, `fit.json` carries it and the HTML report shows it in its footer.
+pub fn fit_files(
+    initial: &Model,
+    fit: &Fit,
+    provenance: Option<&Provenance>,
+) -> Result<Vec<(String, String)>, FigureError> {
     let mut scenarios = vec![Scenario {
         name: "initial",
         model: initial,
@@ -38,7 +47,10 @@ pub fn fit_files(initial: &Model, fit: &Fit) -> Result<Vec<(String, String)>, Fi
     });
     let mut files = vec![
         ("fit.txt".to_string(), super::fit::to_tables(initial, fit)),
-        ("fit.json".to_string(), super::fit::to_json(initial, fit)),
+        ("fit.json".to_string(), {
+            let json = super::fit::to_json(initial, fit);
+            provenance.map_or(json.clone(), |p| p.add_to(&json))
+        }),
         (
             "exercises.csv".to_string(),
             super::simulation::to_csv(&fit.model, &fit.fitted),
@@ -48,6 +60,6 @@ pub fn fit_files(initial: &Model, fit: &Fit) -> Result<Vec<(String, String)>, Fi
             super::simulation::to_poses_csv(&fit.model, &fit.fitted),
         ),
     ];
-    files.extend(html_files(&scenarios)?);
+    files.extend(html_files(&scenarios, provenance)?);
     Ok(files)
 }

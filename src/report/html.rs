@@ -2,6 +2,7 @@
 //! the thesis-format tables, self-contained (no scripts, fonts or anything else from a network).
 
 use super::figures::{FigureError, ForceFigure, MuscleFigure, View, model_view};
+use super::provenance::Provenance;
 use super::simulation::to_tables;
 use crate::format::write::escape;
 use crate::model::Model;
@@ -26,8 +27,12 @@ pub struct FigureData {
     pub muscles: Vec<(String, MuscleFigure)>,
 }
 
-/// The files of a report: (file name, contents), `index.html` first; and the figures' data.
-pub fn report(scenarios: &[Scenario]) -> Result<(Vec<(String, String)>, FigureData), FigureError> {
+/// The files of a report: (file name, contents), `index.html` first; and the figures' data. A
+/// `provenance` is shown in the page's footer.
+pub fn report(
+    scenarios: &[Scenario],
+    provenance: Option<&Provenance>,
+) -> Result<(Vec<(String, String)>, FigureData), FigureError> {
     let forces = ForceFigure::new(
         &scenarios
             .iter()
@@ -118,6 +123,9 @@ pub fn report(scenarios: &[Scenario]) -> Result<(Vec<(String, String)>, FigureDa
         escape(&scenarios[0].model.name)
     );
     index.push_str(&body);
+    if let Some(p) = provenance {
+        index.push_str(&p.html_footer());
+    }
     index.push_str("</body>\n</html>\n");
     files.insert(0, ("index.html".into(), index));
     Ok((files, FigureData { forces, muscles }))

@@ -5,4 +5,5 @@ pub mod directory;
 pub mod figures;
 pub mod fit;
 pub mod html;
+pub mod provenance;
 pub mod simulation;
