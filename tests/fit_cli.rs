@@ -382,21 +382,27 @@ fn an_unconverged_fit_prints_its_best_point_and_writes_nothing_unless_allowed() 
 }
 
 #[test]
-fn a_target_posture_the_model_cannot_reach_is_an_error() {
+fn a_target_posture_the_model_cannot_reach_is_an_error_at_its_row() {
     let dir = test_dir("unreachable");
     let model = dir.join("girdle.xml");
     let bad = dir.join("targets.csv");
     std::fs::write(
         &bad,
-        "exercise,protocol,force_n,elevation_rad,protraction_rad\nelev_lo,elevation,1331.5,1.2,0\n",
+        "exercise,protocol,force_n,elevation_rad,protraction_rad\nelev_lo,elevation,1331.5,0.05,0\nelev_up,elevation,1331.5,1.2,0\n",
     )
     .unwrap();
     let out = tool(&["fit", model.to_str().unwrap(), bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("elev_lo") && err.contains("no posture meets the targets"),
-        "{err}"
-    );
+    // The targets file's row, the exercise, the target angles, and what the model does reach.
+    for expected in [
+        &format!("{}:3:1: error: exercise 'elev_up'", bad.display())[..],
+        "no posture meets the targets (elevation 1.2 rad, protraction 0 rad)",
+        "With this protocol the shoulder girdle reaches, toward the targets from rest, at most elevation 0.4",
+        "° elevated) with protraction 0.000 rad",
+        "needs wider coordinate ranges in the model or a target nearer rest",
+    ] {
+        assert!(err.contains(expected), "{expected}\n{err}");
+    }
     assert!(!dir.join("girdle.fitted.xml").exists());
 }

@@ -285,3 +285,41 @@ fn why_obstacles_could_not_be_placed_is_shown() {
         "{reasons:#?}"
     );
 }
+
+/// A thoracoscapular model of Seth et al.'s kind: the unsupported joint is reported by its type
+/// with the bodies it joined and the coordinates lost, a zero tendon slack length is a warning,
+/// the import ends with a summary line and, since the written model does not validate, says so
+/// with the reasons and what to add (through the binary).
+#[test]
+fn an_unsupported_scapulothoracic_joint_is_named_with_what_it_loses() {
+    let dir = common::test_dir("import-scapulothoracic");
+    let written = dir.join("st.xml");
+    let out = common::tool(&[
+        "import",
+        "tests/osim/scapulothoracic.osim",
+        "-o",
+        written.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    for expected in [
+        "tests/osim/scapulothoracic.osim:24:7: warning: joint 'scapulothoracic': a <ScapulothoracicJoint> has no counterpart",
+        "so 'scapula' is not attached to 'thorax' and its coordinates 'scapula_abduction', 'scapula_elevation', 'scapula_upward_rot', 'scapula_winging' are lost",
+        "tests/osim/scapulothoracic.osim:40:5: warning: <ConstraintSet> not imported: PointConstraint 'ac_joint'",
+        "is a <WrapEllipsoid>, which has no counterpart",
+        "tests/osim/scapulothoracic.osim:56:9: warning: muscle 'serratus': tendon_slack_length is 0",
+        &format!(
+            "imported into {}: 3 bodies, 1 joints, 0 coordinates, 1 muscles; 7 warnings",
+            written.display()
+        ),
+        "the written model does not validate yet (2 errors",
+        "body 'scapula' is not connected to the ground",
+        "<Protocols> for the exercises (docs/format.md, \"<Protocol name effort>\"",
+    ] {
+        assert!(err.contains(expected), "{expected}\n{err}");
+    }
+    // The coordinates of the unsupported joint are not left behind, unattached.
+    let text = std::fs::read_to_string(&written).unwrap();
+    assert!(!text.contains("scapula_abduction"), "{text}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -115,10 +115,11 @@ pub fn run(args: Args) -> ExitCode {
         Ok(m) => m,
         Err(code) => return code,
     };
-    let targets = match super::simulate::targets(&model, &args.targets) {
+    let read = match super::simulate::targets(&model, &args.targets) {
         Ok(t) => t,
         Err(code) => return code,
     };
+    let targets = &read.targets;
     let names: Vec<&str> = targets.iter().map(|t| t.exercise.as_str()).collect();
     let fitted = match &args.exercises {
         None => (0..targets.len()).collect(),
@@ -172,7 +173,7 @@ pub fn run(args: Args) -> ExitCode {
     };
     let result = model_tool::fit::fit(
         &model,
-        &targets,
+        targets,
         &fitted,
         args.gravity,
         &options,
@@ -184,12 +185,11 @@ pub fn run(args: Args) -> ExitCode {
     let fit = match result {
         Ok(f) => f,
         Err(e) => {
-            eprintln!("{}: error: {e}", args.model.display());
+            read.report(&args.model, &e);
             return ExitCode::from(1);
         }
     };
-    let provenance = match super::provenance(method_options(&fit, &targets, args.gravity), &inputs)
-    {
+    let provenance = match super::provenance(method_options(&fit, targets, args.gravity), &inputs) {
         Ok(p) => p,
         Err(code) => return code,
     };

@@ -37,14 +37,23 @@ pub fn run(args: Args) -> ExitCode {
         },
     ) {
         Ok(imported) => {
-            for d in imported.diagnostics.into_sorted() {
-                eprintln!("{}", source.locate(&d));
+            let warnings = imported.diagnostics.into_sorted();
+            for d in &warnings {
+                eprintln!("{}", source.locate(d));
             }
-            super::emit(
-                outputs,
-                Some(&args.output),
-                &write_document(&imported.document),
-            )
+            let text = write_document(&imported.document);
+            let code = super::emit(outputs, Some(&args.output), &text);
+            if code == ExitCode::SUCCESS {
+                eprintln!(
+                    "{}",
+                    summary(&imported.document, warnings.len(), &args.output)
+                );
+                let written = model_tool::load_model_text(&args.output.display().to_string(), text);
+                if written.model.is_none() {
+                    eprintln!("{}", not_valid(&written));
+                }
+            }
+            code
         }
         Err(diags) => {
             for d in diags.into_sorted() {
@@ -53,4 +62,36 @@ pub fn run(args: Args) -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// One line: what was imported, and how many warnings.
+fn summary(d: &model_tool::format::Document, warnings: usize, output: &std::path::Path) -> String {
+    let muscles = d.muscles.as_ref().map_or(0, |m| m.muscles.len());
+    format!(
+        "imported into {}: {} bodies, {} joints, {} coordinates, {} muscles; {warnings} warning{} (each above, with its place in the .osim file)",
+        output.display(),
+        d.bodies.len(),
+        d.joints.len(),
+        d.coordinates.len(),
+        muscles,
+        if warnings == 1 { "" } else { "s" }
+    )
+}
+
+/// When the written model does not validate: the first reasons, and what a model needs that
+/// OpenSim files do not have.
+fn not_valid(written: &model_tool::load::Loaded) -> String {
+    let errors: Vec<String> = written
+        .located()
+        .into_iter()
+        .filter(|l| l.severity == model_tool::diagnostic::Severity::Error)
+        .map(|l| format!("  {l}"))
+        .collect();
+    let shown = errors.len().min(5);
+    format!(
+        "the written model does not validate yet ({} error{}; `model-tool validate` lists them all):\n{}\nFix those in the written file; to simulate or fit it, it also needs what OpenSim files have no counterpart for: a <Constraints> section for a scapulothoracic contact and <Protocols> for the exercises (docs/format.md, \"<Protocol name effort>\", shows how to write one).",
+        errors.len(),
+        if errors.len() == 1 { "" } else { "s" },
+        errors[..shown].join("\n")
+    )
 }

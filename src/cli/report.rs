@@ -43,10 +43,10 @@ pub fn run(args: Args) -> ExitCode {
             Ok(t) => t,
             Err(code) => return code,
         };
-        let simulation = match Simulation::run(&model, &targets, args.gravity) {
+        let simulation = match Simulation::run(&model, &targets.targets, args.gravity) {
             Ok(s) => s,
             Err(e) => {
-                eprintln!("{}: error: {e}", path.display());
+                targets.report(path, &e);
                 return ExitCode::from(1);
             }
         };

@@ -1,6 +1,6 @@
 use model_tool::format::targets::read_targets;
 use model_tool::report::simulation::{to_csv, to_json, to_poses_csv, to_tables};
-use model_tool::simulation::Simulation;
+use model_tool::simulation::{Simulation, SimulationError};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -30,16 +30,45 @@ pub struct Args {
     output: Option<PathBuf>,
 }
 
+/// A targets file read for a model: the targets and the file, to place messages at its rows.
+pub struct Targets {
+    pub targets: Vec<model_tool::format::targets::Target>,
+    pub source: model_tool::diagnostic::SourceFile,
+}
+
+impl Targets {
+    /// Prints `e`, a simulation's failure: at the targets row of the exercise it is about, else
+    /// against the model file.
+    pub fn report(&self, model: &std::path::Path, e: &SimulationError) {
+        let row = match e {
+            SimulationError::Exercise(x) => {
+                self.targets.iter().find(|t| t.exercise == x.exercise())
+            }
+            SimulationError::DefaultPose(_) => None,
+        };
+        match row {
+            Some(t) => {
+                let at = model_tool::diagnostic::Diagnostic::error(
+                    model_tool::diagnostic::Span::at(t.at),
+                    format!("{e} (model {})", model.display()),
+                );
+                eprintln!("{}", self.source.locate(&at));
+            }
+            None => eprintln!("{}: error: {e}", model.display()),
+        }
+    }
+}
+
 /// Reads a targets file for `model`, printing its diagnostics; the exit code on failure.
 pub fn targets(
     model: &model_tool::model::Model,
     path: &std::path::Path,
-) -> Result<Vec<model_tool::format::targets::Target>, ExitCode> {
+) -> Result<Targets, ExitCode> {
     let protocols: Vec<&str> = model.protocols.iter().map(|p| p.name.as_str()).collect();
     super::read_table_file(path, |source, diags| {
         read_targets(source, &protocols, diags)
     })
-    .map(|(t, _)| t)
+    .map(|(targets, source)| Targets { targets, source })
 }
 
 pub fn run(args: Args) -> ExitCode {
@@ -59,10 +88,10 @@ pub fn run(args: Args) -> ExitCode {
         Ok(t) => t,
         Err(code) => return code,
     };
-    let simulation = match Simulation::run(&model, &targets, args.gravity) {
+    let simulation = match Simulation::run(&model, &targets.targets, args.gravity) {
         Ok(s) => s,
         Err(e) => {
-            eprintln!("{}: error: {e}", args.model.display());
+            targets.report(&args.model, &e);
             return ExitCode::from(1);
         }
     };

@@ -15,7 +15,7 @@
 
 use super::family::End;
 use super::local::Local;
-use super::posture::{NoPosture, Posture, PostureError};
+use super::posture::{Nearest, NoPosture, Posture, PostureError};
 use super::slide::{self, Slide};
 use super::{
     Activation, ExerciseError, ExerciseResult, Family, Geometry, MuscleInExercise,
@@ -116,6 +116,7 @@ impl Simulator<'_> {
                 elevation: target.elevation,
                 protraction: target.protraction,
                 detail: NoPosture::NoForce,
+                nearest: Nearest::Unknown,
             },
         };
         let mut solved: Vec<Solved> = Vec::new();

@@ -19,7 +19,7 @@ use crate::path::MusclePaths;
 use family::Trace;
 use local::Local;
 pub use maximum::ForceTables;
-use posture::{NoPosture, Posture, PostureError};
+use posture::{Nearest, NoPosture, Posture, PostureError};
 use slide::Slide;
 use std::cell::OnceCell;
 
@@ -132,6 +132,22 @@ pub enum ExerciseError {
     },
     #[error("exercise '{exercise}': the model has no protocol '{protocol}'")]
     NoProtocol { exercise: String, protocol: String },
+}
+
+/// Bisection steps for the nearest reachable target angles: to 2⁻¹⁰ of the way from rest (about
+/// 1e-3 rad for a target 1 rad from rest), enough for a message.
+const NEAREST_BISECTIONS: usize = 10;
+
+impl ExerciseError {
+    /// The exercise the error is about.
+    pub fn exercise(&self) -> &str {
+        match self {
+            ExerciseError::Posture { exercise, .. }
+            | ExerciseError::Apparatus { exercise, .. }
+            | ExerciseError::Equilibrium { exercise, .. }
+            | ExerciseError::NoProtocol { exercise, .. } => exercise,
+        }
+    }
 }
 
 /// Everything reused across exercises of one model.
@@ -315,6 +331,7 @@ impl<'a> Simulator<'a> {
                 elevation: target.elevation,
                 protraction: target.protraction,
                 detail,
+                nearest: self.nearest_reachable(target, protocol),
             },
         };
         let start = self.start(&posture).map_err(unreachable)?;
@@ -334,6 +351,36 @@ impl<'a> Simulator<'a> {
             trace,
             geometry,
         })
+    }
+
+    /// The target angles nearest `target`'s that its protocol reaches, on the line from rest
+    /// (0, 0) to them: bisection between a reached and an unreached fraction of the way.
+    fn nearest_reachable(&self, target: &Target, protocol: usize) -> Nearest {
+        let at = |t: f64| (t * target.elevation, t * target.protraction);
+        let reached = |t: f64| {
+            let (elevation, protraction) = at(t);
+            let scaled = Target {
+                elevation,
+                protraction,
+                ..target.clone()
+            };
+            self.posture(&scaled, protocol, None)
+                .is_ok_and(|posture| self.start(&posture).is_ok())
+        };
+        if !reached(0.0) {
+            return Nearest::NotEvenRest;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..NEAREST_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if reached(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let (elevation, protraction) = at(lo);
+        Nearest::Reached(elevation, protraction)
     }
 
     /// The posture of maximal force for `target`, and everything at it.

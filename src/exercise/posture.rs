@@ -51,13 +51,45 @@ pub enum PostureError {
         unknowns: usize,
     },
     #[error(
-        "no posture meets the targets (elevation {elevation} rad, protraction {protraction} rad) within the coordinate ranges: {detail}"
+        "no posture meets the targets (elevation {elevation} rad, protraction {protraction} rad) within the coordinate ranges: {detail}{}",
+        reachable_note(nearest)
     )]
     Unreachable {
         elevation: f64,
         protraction: f64,
         detail: NoPosture,
+        /// What the protocol does reach on the way from rest to the targets.
+        nearest: Nearest,
     },
+}
+
+/// The angles nearest an unreached target that its protocol reaches, on the line from rest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Nearest {
+    /// Not looked for (the postures exist; something else failed).
+    Unknown,
+    /// (elevation, protraction), rad.
+    Reached(f64, f64),
+    /// Not even the rest angles are reached.
+    NotEvenRest,
+}
+
+/// The angles in words: rad and degrees, and what they mean relative to rest.
+fn angle_words(value: f64, up: &str, down: &str) -> String {
+    let word = if value >= 0.0 { up } else { down };
+    format!("{value:.3} rad ({:.1}° {word})", value.abs().to_degrees())
+}
+
+fn reachable_note(nearest: &Nearest) -> String {
+    match nearest {
+        Nearest::Unknown => String::new(),
+        Nearest::Reached(e, p) => format!(
+            ". With this protocol the shoulder girdle reaches, toward the targets from rest, at most elevation {} with protraction {}; a target beyond that needs wider coordinate ranges in the model or a target nearer rest",
+            angle_words(*e, "elevated", "depressed"),
+            angle_words(*p, "protracted", "retracted")
+        ),
+        Nearest::NotEvenRest => ". With this protocol no posture meets even the rest angles (elevation 0, protraction 0): check the protocol's humeral direction and axial rotation against the model's ranges".to_string(),
+    }
 }
 
 /// Why there is no posture at a point of the posture problem (or beyond a family's end).

@@ -32,10 +32,16 @@ impl Importer {
     ) -> Option<Joint> {
         let name = name_of(j);
         let what = format!("joint '{name}'");
+        // The joint type first: what an unsupported joint loses is said before anything else.
+        if !matches!(j.name.as_str(), "CustomJoint" | "PinJoint" | "WeldJoint") {
+            self.unsupported_joint(j, &what);
+            return None;
+        }
         let (parent, location, orientation) = self.frame(j, "socket_parent_frame")?;
         let (child_body, ct, co) = self.frame(j, "socket_child_frame")?;
         if ct != [0.0; 3] || co != [0.0; 3] {
-            self.warn(j, format!("{what}: an offset on the child side has no counterpart (the child frame is the joint centre); joint not imported"));
+            let lost = self.declared_coordinates(j);
+            self.warn(j, format!("{what}: an offset on the child side has no counterpart (the child frame is the joint centre); joint not imported, so '{child_body}' is not attached to '{parent}' and {lost}"));
             return None;
         }
         let mut declared = Vec::new();
@@ -54,16 +60,7 @@ impl Importer {
                     rotations.push((c.name.value.clone(), [0.0, 0.0, 1.0]));
                 }
             }
-            "WeldJoint" => {}
-            other => {
-                self.warn(
-                    j,
-                    format!(
-                        "{what}: <{other}> not imported (CustomJoint, PinJoint and WeldJoint are)"
-                    ),
-                );
-                return None;
-            }
+            _ => {}
         }
         Some(Joint {
             name,
@@ -125,6 +122,46 @@ impl Importer {
         }
         rotations
     }
+    /// A joint of a type the format has no counterpart for: a warning naming the type, the bodies
+    /// it joined and the coordinates lost with it.
+    fn unsupported_joint(&mut self, j: &Element, what: &str) {
+        let body = |r: &mut Self, socket: &str| {
+            r.frame(j, socket).map_or_else(
+                || "?".to_string(),
+                |(b, _, _)| b.trim_start_matches('\u{0}').to_string(),
+            )
+        };
+        let (parent, child_body) = (
+            body(self, "socket_parent_frame"),
+            body(self, "socket_child_frame"),
+        );
+        let lost = self.declared_coordinates(j);
+        self.warn(
+            j,
+            format!(
+                "{what}: a <{}> has no counterpart (CustomJoint, PinJoint and WeldJoint are imported); not imported, so '{child_body}' is not attached to '{parent}' and {lost}",
+                j.name
+            ),
+        );
+    }
+
+    /// The coordinates a joint declares, in words, for a warning that they are lost.
+    fn declared_coordinates(&self, j: &Element) -> String {
+        let names: Vec<String> = child(j, "coordinates")
+            .map(|c| {
+                c.children
+                    .iter()
+                    .map(|c| format!("'{}'", name_of(c)))
+                    .collect()
+            })
+            .unwrap_or_default();
+        match names.len() {
+            0 => "it has no coordinates".to_string(),
+            1 => format!("its coordinate {} is lost", names[0]),
+            _ => format!("its coordinates {} are lost", names.join(", ")),
+        }
+    }
+
     /// One coordinate: its default and range, each spanned where the file has it.
     fn coordinate(&mut self, c: &Element) -> Coordinate {
         let cname = name_of(c);

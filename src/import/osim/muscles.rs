@@ -59,6 +59,10 @@ impl Importer {
             .numbers(f, "optimal_fiber_length", &what)
             .unwrap_or(0.0);
         let lst: f64 = self.numbers(f, "tendon_slack_length", &what).unwrap_or(0.0);
+        if lst <= 0.0 {
+            let at = child(f, "tendon_slack_length").unwrap_or(f);
+            self.warn(at, format!("{what}: tendon_slack_length is {lst}; imported as it is, but the model will not validate until it is positive (a tendon slack length in m)"));
+        }
         let pennation: f64 = self
             .numbers(f, "pennation_angle_at_optimal", &what)
             .unwrap_or(0.0);
