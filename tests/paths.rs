@@ -357,3 +357,31 @@ fn a_stub_crossing_has_no_rounding_dips() {
         );
     }
 }
+
+/// Open (docs/paths.md, Double cylinder): where ltdi's insertion enters the U cylinder's
+/// infinite radius while V is untouched, the end-inside rule drops U and the length jumps. This
+/// measures the jump the docs state; when the rule is fixed, it becomes a continuity check.
+#[test]
+fn the_double_cylinder_jumps_where_the_insertion_enters_u() {
+    let m = model_file("models/shoulder_girdle.xml");
+    let i = m.muscles.iter().position(|x| x.name == "ltdi").unwrap();
+    let k = m
+        .coordinates
+        .iter()
+        .position(|c| c.name == "ac_lateral_rotation")
+        .unwrap();
+    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
+        .unwrap()
+        .default_pose;
+    let at = |delta: f64| {
+        let mut q = rest.clone();
+        q[k] += delta;
+        let (l, _, paths) = evaluate(&m, &q);
+        (l[i], paths.flags[i].in_contact)
+    };
+    let (before, touching_before) = at(-0.15 + 0.0136);
+    let (after, touching_after) = at(-0.15 + 0.0137);
+    assert!(!touching_before && touching_after);
+    assert!((before - 0.247277).abs() < 5e-7, "{before}");
+    assert!((after - 0.258238).abs() < 5e-7, "{after}");
+}
