@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Debian's Chromium for the report's browser check (tests/report.rs), installed once if missing.
-# Needs root (as CI and this machine run) and the Debian mirrors.
+# Needs root (CI and the development machines run as root) and the Debian mirrors.
 set -euo pipefail
 if [ -x /usr/bin/chromium ]; then
     exit 0
