@@ -193,18 +193,7 @@ impl Outputs {
     /// Stages `bytes` for the file at `path` (checked first).
     pub fn stage_file(&mut self, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         let target = self.check_file(path)?;
-        let temporary = temporary_beside(&target, self.staged.len());
-        // Registered and written under the lock, so an interruption removes it whole.
-        let mut live = lock();
-        live.push(temporary.clone());
-        self.staged.push(Staged {
-            temporary: temporary.clone(),
-            target,
-        });
-        write_new(&temporary, bytes).map_err(|source| OutputError::Write {
-            path: path.to_path_buf(),
-            source,
-        })
+        self.stage(path, target, |temporary| write_new(temporary, bytes))
     }
 
     /// Stages a folder at `path` holding `files` (name, contents), in the order given.
@@ -214,6 +203,23 @@ impl Outputs {
         files: &[(String, String)],
     ) -> Result<(), OutputError> {
         let target = self.check_directory(path)?;
+        self.stage(path, target, |temporary| {
+            std::fs::create_dir(temporary)?;
+            for (name, text) in files {
+                write_new(&temporary.join(name), text.as_bytes())?;
+            }
+            Ok(())
+        })
+    }
+
+    /// Registers a temporary beside `target` and makes it with `write`, both under the lock, so
+    /// an interruption removes it whole.
+    fn stage(
+        &mut self,
+        path: &Path,
+        target: PathBuf,
+        write: impl FnOnce(&Path) -> std::io::Result<()>,
+    ) -> Result<(), OutputError> {
         let temporary = temporary_beside(&target, self.staged.len());
         let mut live = lock();
         live.push(temporary.clone());
@@ -221,14 +227,7 @@ impl Outputs {
             temporary: temporary.clone(),
             target,
         });
-        let write = || -> std::io::Result<()> {
-            std::fs::create_dir(&temporary)?;
-            for (name, text) in files {
-                write_new(&temporary.join(name), text.as_bytes())?;
-            }
-            Ok(())
-        };
-        write().map_err(|source| OutputError::Write {
+        write(&temporary).map_err(|source| OutputError::Write {
             path: path.to_path_buf(),
             source,
         })
