@@ -90,12 +90,13 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// A temporary name beside `target`: `.<name>.tmp-<pid>-<n>`.
-fn temporary_beside(target: &Path, n: usize) -> PathBuf {
+/// A hidden name beside `target`: `.<name>.<kind>-<pid>-<n>` (`tmp` for a staged output, `old`
+/// for a replaced one kept aside).
+fn beside(target: &Path, kind: &str, n: usize) -> PathBuf {
     let name = target
         .file_name()
         .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
-    target.with_file_name(format!(".{name}.tmp-{}-{n}", std::process::id()))
+    target.with_file_name(format!(".{name}.{kind}-{}-{n}", std::process::id()))
 }
 
 /// Writes `bytes` to a new file at `path`, flushed to disk.
@@ -152,7 +153,7 @@ impl Outputs {
             });
         }
         let target = resolved(path).ok_or_else(|| OutputError::NoFolder(path.to_path_buf()))?;
-        let probe = temporary_beside(&target, usize::MAX);
+        let probe = beside(&target, "tmp", usize::MAX);
         write_new(&probe, b"").map_err(|source| OutputError::NotWritable {
             path: path.to_path_buf(),
             source,
@@ -181,7 +182,7 @@ impl Outputs {
             });
         }
         let target = resolved(path).ok_or_else(|| OutputError::NoFolder(path.to_path_buf()))?;
-        let probe = temporary_beside(&target, usize::MAX);
+        let probe = beside(&target, "tmp", usize::MAX);
         std::fs::create_dir(&probe).map_err(|source| OutputError::NotWritable {
             path: path.to_path_buf(),
             source,
@@ -220,7 +221,7 @@ impl Outputs {
         target: PathBuf,
         write: impl FnOnce(&Path) -> std::io::Result<()>,
     ) -> Result<(), OutputError> {
-        let temporary = temporary_beside(&target, self.staged.len());
+        let temporary = beside(&target, "tmp", self.staged.len());
         let mut live = lock();
         live.push(temporary.clone());
         self.staged.push(Staged {
@@ -241,13 +242,7 @@ impl Outputs {
         let mut done: Vec<(&Staged, Option<PathBuf>)> = Vec::new();
         let mut failure = None;
         for (n, s) in staged.iter().enumerate() {
-            let aside = s.target.exists().then(|| {
-                s.target.with_file_name(format!(
-                    ".{}.old-{}-{n}",
-                    s.target.file_name().unwrap_or_default().to_string_lossy(),
-                    std::process::id()
-                ))
-            });
+            let aside = s.target.exists().then(|| beside(&s.target, "old", n));
             let result = (|| {
                 if let Some(a) = &aside {
                     std::fs::rename(&s.target, a)?;

@@ -6,7 +6,8 @@ use model_tool::format::reference_lengths::{ReferenceLength, read_reference_leng
 use model_tool::model::MuscleParameter;
 use model_tool::output::Outputs;
 use model_tool::report::directory::fit_files;
-use model_tool::report::fit::{to_json, to_tables};
+use model_tool::report::fit::{to_json_value, to_tables};
+use model_tool::report::simulation::pretty;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -194,7 +195,9 @@ pub fn run(args: Args) -> ExitCode {
         Err(code) => return code,
     };
     let tables = to_tables(&model, &fit);
-    let json = provenance.add_to(&to_json(&model, &fit));
+    let mut json = to_json_value(&model, &fit);
+    provenance.add_to(&mut json);
+    let json = pretty(&json);
     let report = match args.format {
         Format::Table => tables,
         Format::Json => json,

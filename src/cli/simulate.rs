@@ -1,5 +1,5 @@
 use model_tool::format::targets::read_targets;
-use model_tool::report::simulation::{to_csv, to_json, to_poses_csv, to_tables};
+use model_tool::report::simulation::{pretty, to_csv, to_json_value, to_poses_csv, to_tables};
 use model_tool::simulation::{Simulation, SimulationError};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -100,7 +100,11 @@ pub fn run(args: Args) -> ExitCode {
         Format::Json => {
             let options = serde_json::json!({ "gravity": args.gravity });
             match super::provenance(options, &[&args.model, &args.targets]) {
-                Ok(p) => p.add_to(&to_json(&model, &simulation)),
+                Ok(p) => {
+                    let mut json = to_json_value(&model, &simulation);
+                    p.add_to(&mut json);
+                    pretty(&json)
+                }
                 Err(code) => return code,
             }
         }

@@ -325,17 +325,22 @@ impl<'a> Simulator<'a> {
                     protocol: target.protocol.clone(),
                 })?;
         let posture = self.posture(target, protocol, None)?;
-        let unreachable = |detail: NoPosture| ExerciseError::Posture {
+        let unreachable = |detail: NoPosture, nearest: Nearest| ExerciseError::Posture {
             exercise: exercise.into(),
             source: PostureError::Unreachable {
                 elevation: target.elevation,
                 protraction: target.protraction,
                 detail,
-                nearest: self.nearest_reachable(target, protocol),
+                nearest,
             },
         };
-        let start = self.start(&posture).map_err(unreachable)?;
-        let trace = posture.trace(start).map_err(unreachable)?;
+        let start = self
+            .start(&posture)
+            .map_err(|d| unreachable(d, self.nearest_reachable(target, protocol)))?;
+        // A start was found, so the targets are reached: nothing nearer to look for.
+        let trace = posture
+            .trace(start)
+            .map_err(|d| unreachable(d, Nearest::Unknown))?;
         // A point where the held motions are degenerate gives no force: it stays out of the
         // search (None), as an infeasible posture would.
         let geometry = trace

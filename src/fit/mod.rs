@@ -82,7 +82,7 @@ pub struct Progress {
 }
 
 /// How the iterations of a fit were spent: the first run, the restarts, the polish.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Phases {
     pub first_run_iterations: usize,
     pub restarts: usize,

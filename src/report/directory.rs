@@ -48,8 +48,11 @@ pub fn fit_files(
     let mut files = vec![
         ("fit.txt".to_string(), super::fit::to_tables(initial, fit)),
         ("fit.json".to_string(), {
-            let json = super::fit::to_json(initial, fit);
-            provenance.map_or(json.clone(), |p| p.add_to(&json))
+            let mut json = super::fit::to_json_value(initial, fit);
+            if let Some(p) = provenance {
+                p.add_to(&mut json);
+            }
+            super::simulation::pretty(&json)
         }),
         (
             "exercises.csv".to_string(),

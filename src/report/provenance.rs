@@ -56,16 +56,14 @@ impl Provenance {
         })
     }
 
-    /// `json` (a JSON document's text, an object) with `"provenance"` added.
-    pub fn add_to(&self, json: &str) -> String {
-        let mut v: serde_json::Value = serde_json::from_str(json).expect("our own JSON");
-        if let Some(object) = v.as_object_mut() {
+    /// Adds itself to `json` (a JSON document, an object) as `"provenance"`.
+    pub fn add_to(&self, json: &mut serde_json::Value) {
+        if let Some(object) = json.as_object_mut() {
             object.insert(
                 "provenance".into(),
                 serde_json::to_value(self).expect("provenance serialises"),
             );
         }
-        super::simulation::pretty(&v)
     }
 
     /// The HTML report's footer.
