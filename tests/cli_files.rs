@@ -4,15 +4,11 @@
 
 mod common;
 
-use common::{root, test_dir, tool};
+use common::{root, stderr, test_dir, tool};
 use std::path::{Path, PathBuf};
 
 const MODEL: &str = "models/shoulder_girdle.xml";
 const TARGETS: &str = "models/targets/garner_shim_male.csv";
-
-fn stderr(out: &std::process::Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 /// A directory with copies of the default model and targets: (dir, model, targets).
 fn workspace(name: &str) -> (PathBuf, PathBuf, PathBuf) {

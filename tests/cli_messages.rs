@@ -3,15 +3,7 @@
 
 mod common;
 
-use common::{root, test_dir, tool};
-
-fn stderr(out: &std::process::Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn stdout(out: &std::process::Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
+use common::{root, stderr, stdout, test_dir, tool};
 
 /// `validate` on an OpenSim file says what it is and how to convert it.
 #[test]

@@ -121,6 +121,16 @@ pub fn tool_command() -> std::process::Command {
     std::process::Command::new(env!("CARGO_BIN_EXE_model-tool"))
 }
 
+/// A command's standard error, as text.
+pub fn stderr(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// A command's standard output, as text.
+pub fn stdout(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 /// Runs `model-tool` with `args` from the project root.
 pub fn tool(args: &[&str]) -> std::process::Output {
     tool_command()
