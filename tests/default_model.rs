@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Rng, evaluate, model_file, root};
+use common::{Rng, model_file, root};
 use model_tool::kinematics::{ConstraintSolver, Frames};
 use model_tool::path::MusclePaths;
 use std::collections::BTreeMap;
@@ -158,37 +158,6 @@ fn moment_arms_equal_central_differences_on_the_default_model() {
         worst = worst.max(common::assert_moment_arms_match_central_differences(&m, &q));
     }
     println!("default model: worst |analytic - central difference| = {worst:.2e} m");
-}
-
-#[test]
-fn paths_are_continuous_over_sweeps_of_every_coordinate() {
-    let m = model_file(MODEL);
-    let solver = ConstraintSolver::new(&m).unwrap();
-    for j in 0..m.coordinates.len() {
-        let h = 2e-3;
-        let mut q = solver.default_pose.clone();
-        q[j] -= 0.4;
-        let mut prev = evaluate(&m, &q);
-        for _ in 0..400 {
-            q[j] += h;
-            let now = evaluate(&m, &q);
-            for i in 0..m.muscles.len() {
-                if now.2.flags[i].inside_obstacle || prev.2.flags[i].inside_obstacle {
-                    continue;
-                }
-                let jump = (now.0[i] - prev.0[i]).abs();
-                let allowed = h * now.1[i][j].abs().max(prev.1[i][j].abs()) + 10.0 * h * h;
-                assert!(
-                    jump <= allowed,
-                    "{} over {}: jump {jump:.2e} at {:.3}",
-                    m.muscles[i].name,
-                    m.coordinates[j].name,
-                    q[j]
-                );
-            }
-            prev = now;
-        }
-    }
 }
 
 #[test]

@@ -118,7 +118,11 @@ fn the_slide_predicts_how_fibre_lengths_move_with_other_muscles_parameters() {
             slide.sigma_per_parameter[p].1
         };
         let predicted = slide.fibre_per_sigma[i] * per;
-        let h = 1e-5;
+        // The re-found maximum is refined to 1e-7 rad along the family, so the fibre length
+        // it gives carries about fibre_per_sigma·1e-7 of noise: with h = 1e-5 that was a few
+        // per cent of the quotient (pro_back: −4.47 against the slide's −4.63), with 1e-4 the
+        // three agree to 0.4 %.
+        let h = 1e-4;
         let fibre = |delta: f64| {
             let mut moved = m.clone();
             let param = if lom {

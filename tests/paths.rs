@@ -358,11 +358,12 @@ fn a_stub_crossing_has_no_rounding_dips() {
     }
 }
 
-/// Open (docs/paths.md, Double cylinder): where ltdi's insertion enters the U cylinder's
-/// infinite radius while V is untouched, the end-inside rule drops U and the length jumps. This
-/// measures the jump the docs state; when the rule is fixed, it becomes a continuity check.
+/// ltdi's insertion crossing the chest (U) cylinder's radius while V is untouched, from the
+/// solved default pose with all nine coordinates given. Dropping U while the end was inside
+/// made the length jump by 11 mm here (0.247277 → 0.258238 m between ac_lateral_rotation
+/// −0.1364 and −0.1363 from rest); shrunk to the end's depth, U keeps the path continuous.
 #[test]
-fn the_double_cylinder_jumps_where_the_insertion_enters_u() {
+fn the_double_cylinder_is_continuous_where_the_insertion_enters_u() {
     let m = model_file("models/shoulder_girdle.xml");
     let i = m.muscles.iter().position(|x| x.name == "ltdi").unwrap();
     let k = m
@@ -376,12 +377,212 @@ fn the_double_cylinder_jumps_where_the_insertion_enters_u() {
     let at = |delta: f64| {
         let mut q = rest.clone();
         q[k] += delta;
-        let (l, _, paths) = evaluate(&m, &q);
-        (l[i], paths.flags[i].in_contact)
+        let (l, ma, paths) = evaluate(&m, &q);
+        (l[i], ma[i][k], paths.flags[i])
     };
-    let (before, touching_before) = at(-0.15 + 0.0136);
-    let (after, touching_after) = at(-0.15 + 0.0137);
-    assert!(!touching_before && touching_after);
-    assert!((before - 0.247277).abs() < 5e-7, "{before}");
-    assert!((after - 0.258238).abs() < 5e-7, "{after}");
+    let h = 1e-6;
+    let (mut crossings, mut prev) = (0, at(-0.1370));
+    for step in 1..=1000 {
+        let now = at(-0.1370 + step as f64 * h);
+        let allowed = 2.0 * h * now.1.abs().max(prev.1.abs()) + 1e-9;
+        assert!(
+            (now.0 - prev.0).abs() <= allowed,
+            "step {step}: {} → {} (allowed {allowed:.2e})",
+            prev.0,
+            now.0
+        );
+        if now.2.inside_obstacle != prev.2.inside_obstacle {
+            crossings += 1;
+        }
+        prev = now;
+    }
+    assert_eq!(crossings, 1, "the sweep crosses U's radius once");
+}
+
+/// Moment arms stay analytic where an end is inside an obstacle: the shrunk radius adds
+/// ∂L/∂r·∇ρ at that end, and central differences agree for every obstacle type.
+#[test]
+fn moment_arms_equal_central_differences_with_an_end_inside() {
+    // Each end placed inside: the arm's insertion inside a ground cylinder, sphere and stub at
+    // q = 0, and the fixture's poses where an end is inside.
+    let cases = [
+        (
+            "cylinder",
+            r#"<Cylinder body="ground" location="0.15 0 0" radius="0.06" wrap="left"/>"#,
+        ),
+        (
+            "sphere",
+            r#"<Sphere body="ground" location="0.17 0 0" radius="0.06"/>"#,
+        ),
+        (
+            "stub below its seam",
+            r#"<Stub body="ground" location="0.2 0.0 0.08" radius="0.04" length="0.2" wrap="left"/>"#,
+        ),
+        (
+            "stub over its cap",
+            r#"<Stub body="ground" location="0.2 0.01 0.0" radius="0.04" length="0.2" wrap="left"/>"#,
+        ),
+    ];
+    for (name, obstacle) in cases {
+        let m = arm("-0.2 -0.01 -0.03", obstacle, "0.2 0 0.03");
+        let mut inside = 0;
+        for k in 0..=20 {
+            let q = -0.3 + 0.03 * k as f64;
+            let (_, ma, paths) = evaluate(&m, &[q]);
+            if paths.flags[0].inside_obstacle && paths.flags[0].in_contact {
+                inside += 1;
+            }
+            let fd = fd_moment_arm(&m, &[q], 0, 0, 1e-6);
+            assert!(
+                (ma[0][0] - fd).abs() <= 1e-6,
+                "{name}, q={q}: analytic {} vs central difference {fd}",
+                ma[0][0]
+            );
+        }
+        assert!(
+            inside >= 5,
+            "{name}: only {inside} poses wrap with the insertion inside"
+        );
+    }
+}
+
+/// Steps of the random-pose sweeps where a double cylinder or stub path jumps between branches
+/// without a rule switch (docs/paths.md): measured, and held from growing.
+const FOLDS: usize = 11;
+
+/// The models whose every coordinate the continuity sweep moves: every model in `models/`, and
+/// the fixture (the only one with a stub).
+fn swept_models() -> Vec<(String, model_tool::model::Model)> {
+    let mut files: Vec<String> = vec!["tests/fixtures/girdle.xml".into()];
+    let mut dirs = vec![common::root("models")];
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path.extension().is_some_and(|e| e == "xml") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                if text.contains("<Muscles>") {
+                    let rel = path.strip_prefix(common::root("")).unwrap();
+                    files.push(rel.to_string_lossy().into_owned());
+                }
+            }
+        }
+    }
+    files.sort();
+    files
+        .into_iter()
+        .map(|f| (f.clone(), model_file(&f)))
+        .collect()
+}
+
+/// Why a step's length change exceeds what the moment arms allow, if the contact rules say:
+/// the step is halved toward the jump until it is 1e-13 rad wide, and there a cylinder decision
+/// must sit at the half-turn switch (within 1e-6 rad) or a double cylinder's path change
+/// between routable and out of order.
+fn rule_switch(
+    m: &model_tool::model::Model,
+    q: &[f64],
+    j: usize,
+    i: usize,
+    a: f64,
+    b: f64,
+) -> bool {
+    let at = |x: f64| {
+        let mut q = q.to_vec();
+        q[j] = x;
+        let (l, _, paths) = evaluate(m, &q);
+        (l[i], paths.flags[i])
+    };
+    let (mut a, mut b) = (a, b);
+    let (mut la, mut lb) = (at(a), at(b));
+    while b - a > 1e-13 {
+        let mid = 0.5 * (a + b);
+        let lm = at(mid);
+        if (lm.0 - la.0).abs() >= (lb.0 - lm.0).abs() {
+            (b, lb) = (mid, lm);
+        } else {
+            (a, la) = (mid, lm);
+        }
+    }
+    let jump = (lb.0 - la.0).abs() > 1e-9;
+    let half_turn = la.1.half_turn_margin.min(lb.1.half_turn_margin) <= 1e-6;
+    jump && (half_turn || la.1.out_of_order != lb.1.out_of_order)
+}
+
+/// Every coordinate of every model swept alone over its whole range in 1e-3 rad steps, from the
+/// default pose, the solved default pose and six random poses within the ranges (all nine
+/// coordinates given, the constraint not solved): no step changes a length by more than the
+/// moment arms allow, |ΔL| ≤ 2·max|r|·Δq + 1e-9, except where a contact rule switches
+/// (`rule_switch`; docs/paths.md). Where a double cylinder or a stub jumps between branches of
+/// its path without such a switch (a fold: the branch it was on ends), the step is counted
+/// (docs/paths.md, Double cylinder and Stub); the count may not grow.
+#[test]
+fn every_coordinate_of_every_model_sweeps_continuously() {
+    let (mut steps, mut switches) = (0usize, 0usize);
+    let mut folds: std::collections::BTreeMap<String, usize> = Default::default();
+    for (file, m) in swept_models() {
+        let mut poses: Vec<Vec<f64>> = vec![m.coordinates.iter().map(|c| c.default).collect()];
+        if let Ok(solver) = model_tool::kinematics::ConstraintSolver::new(&m) {
+            poses.push(solver.default_pose.clone());
+        }
+        let mut rng = Rng::new(7);
+        for _ in 0..6 {
+            poses.push(
+                m.coordinates
+                    .iter()
+                    .map(|c| rng.range(c.min, c.max))
+                    .collect(),
+            );
+        }
+        let branching: Vec<bool> = m
+            .muscles
+            .iter()
+            .map(|mus| {
+                matches!(
+                    mus.path.obstacle.as_ref().map(|o| &o.1),
+                    Some(model_tool::model::Obstacle::DoubleCylinder { .. })
+                        | Some(model_tool::model::Obstacle::Stub { .. })
+                )
+            })
+            .collect();
+        for (pose, q0) in poses.iter().enumerate() {
+            for (j, c) in m.coordinates.iter().enumerate() {
+                let n = ((c.max - c.min) / 1e-3).ceil() as usize;
+                let h = (c.max - c.min) / n as f64;
+                let mut q = q0.clone();
+                q[j] = c.min;
+                let mut prev = evaluate(&m, &q);
+                for k in 1..=n {
+                    let (a, b) = (q[j], c.min + k as f64 * h);
+                    q[j] = b;
+                    let now = evaluate(&m, &q);
+                    for (i, &branches) in branching.iter().enumerate() {
+                        steps += 1;
+                        let r = now.1[i][j].abs().max(prev.1[i][j].abs());
+                        if (now.0[i] - prev.0[i]).abs() <= 2.0 * r * h + 1e-9 {
+                            continue;
+                        }
+                        if rule_switch(&m, q0, j, i, a, b) {
+                            switches += 1;
+                        } else if branches {
+                            *folds
+                                .entry(format!("{file} {}", m.muscles[i].name))
+                                .or_default() += 1;
+                        } else {
+                            panic!(
+                                "{file}, {} over {} from pose {pose}: {} → {} m between {a} and {b}",
+                                m.muscles[i].name, c.name, prev.0[i], now.0[i]
+                            );
+                        }
+                    }
+                    prev = now;
+                }
+            }
+        }
+    }
+    let total: usize = folds.values().sum();
+    println!("{steps} steps, {switches} contact-rule switches, branch folds {total}: {folds:?}");
+    assert!(switches > 0, "the sweeps should meet the half-turn switch");
+    assert!(total <= FOLDS, "{total} branch folds (documented: {FOLDS})");
 }

@@ -131,7 +131,15 @@ fn each_posture_is_a_maximum_along_its_family() {
             let Some(q) = posture.along(&here, step) else {
                 continue; // the family ends there: the optimum is at a limit
             };
-            let (f, _) = sim.force_at(&e.exercise, protocol, &q).unwrap();
+            // A posture with an end inside its obstacle is no candidate (docs/method.md §6):
+            // pro_front's maximum sits where rmjt3's insertion reaches its cylinder.
+            let (f, _) = match sim.force_at(&e.exercise, protocol, &q) {
+                Err(model_tool::exercise::ExerciseError::Geometry {
+                    source: model_tool::exercise::GeometryError::InsideObstacle(_),
+                    ..
+                }) => continue,
+                other => other.unwrap(),
+            };
             assert!(
                 f <= e.force + 1e-6 * e.force.abs(),
                 "{}: {f} at {step:+} beats {}",

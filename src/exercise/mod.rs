@@ -124,6 +124,11 @@ pub enum ExerciseError {
         exercise: String,
         source: ApparatusError,
     },
+    #[error("exercise '{exercise}': {source}")]
+    Geometry {
+        exercise: String,
+        source: GeometryError,
+    },
     #[error("exercise '{exercise}', muscle '{muscle}': {source}")]
     Equilibrium {
         exercise: String,
@@ -132,6 +137,17 @@ pub enum ExerciseError {
     },
     #[error("exercise '{exercise}': the model has no protocol '{protocol}'")]
     NoProtocol { exercise: String, protocol: String },
+}
+
+/// Why a posture gives no geometry.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GeometryError {
+    #[error(transparent)]
+    Apparatus(#[from] ApparatusError),
+    #[error(
+        "muscle '{0}' has an end inside its obstacle at this posture (the model's geometry does not hold there)"
+    )]
+    InsideObstacle(String),
 }
 
 /// Bisection steps for the nearest reachable target angles: to 2⁻¹⁰ of the way from rest (about
@@ -144,6 +160,7 @@ impl ExerciseError {
         match self {
             ExerciseError::Posture { exercise, .. }
             | ExerciseError::Apparatus { exercise, .. }
+            | ExerciseError::Geometry { exercise, .. }
             | ExerciseError::Equilibrium { exercise, .. }
             | ExerciseError::NoProtocol { exercise, .. } => exercise,
         }
@@ -198,10 +215,15 @@ impl<'a> Simulator<'a> {
         Ok((frames, paths, app))
     }
 
-    /// What the posture `q` gives independently of the muscle parameters.
-    pub fn geometry_at(&self, protocol: usize, q: &[f64]) -> Result<Geometry, ApparatusError> {
+    /// What the posture `q` gives independently of the muscle parameters. A posture where some
+    /// muscle's origin or insertion lies inside its obstacle has no geometry: the model's
+    /// obstacles do not hold there, so it is no candidate for a maximum (docs/method.md §6).
+    pub fn geometry_at(&self, protocol: usize, q: &[f64]) -> Result<Geometry, GeometryError> {
         let m = self.model;
         let (frames, paths, app) = self.mechanics_at(protocol, q)?;
+        if let Some(i) = paths.flags.iter().position(|f| f.inside_obstacle) {
+            return Err(GeometryError::InsideObstacle(m.muscles[i].name.clone()));
+        }
         Ok(Geometry {
             gains: (0..m.muscles.len())
                 .map(|i| app.gain(paths.moment_arms_of(i)))
@@ -252,12 +274,12 @@ impl<'a> Simulator<'a> {
         protocol: usize,
         q: &[f64],
     ) -> Result<(f64, Vec<MuscleInExercise>), ExerciseError> {
-        let geometry =
-            self.geometry_at(protocol, q)
-                .map_err(|source| ExerciseError::Apparatus {
-                    exercise: exercise.into(),
-                    source,
-                })?;
+        let geometry = self
+            .geometry_at(protocol, q)
+            .map_err(|source| ExerciseError::Geometry {
+                exercise: exercise.into(),
+                source,
+            })?;
         self.force_of(exercise, &geometry)
     }
 

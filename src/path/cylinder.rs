@@ -52,6 +52,31 @@ pub fn planar_wrap(p: Vector2<f64>, s: Vector2<f64>, r: f64, sense: f64) -> Opti
     Some(Planar { phi_q, delta, a, b })
 }
 
+/// How far the contact decision for `p` → `s` is from Garner & Pandy's half-turn switch, rad:
+/// π − Δ where the path wraps, Δ − π where going round in the prescribed sense would take half a
+/// turn or more (the path is then held straight, through the cylinder or past its other side),
+/// and infinite where the straight line clears the cylinder on the prescribed side (lift-off) or
+/// an end is inside. The length jumps where this reaches zero: a prescribed side forces one such
+/// switch per turn of an end about the axis (docs/paths.md, Cylinder).
+pub fn half_turn_margin(p: Vector2<f64>, s: Vector2<f64>, r: f64, sense: f64) -> f64 {
+    if let Some(w) = planar_wrap(p, s, r, sense) {
+        return PI - w.delta;
+    }
+    let on = r * (1.0 - 1e-12);
+    if p.norm() < on || s.norm() < on {
+        return f64::INFINITY;
+    }
+    let clears = super::segment::nearest_to_origin(&p, &s).norm() >= r;
+    // A straight segment sweeps its angle about the axis in one direction: the sign of p × s.
+    if clears && sense * (p.x * s.y - p.y * s.x) > 0.0 {
+        return f64::INFINITY;
+    }
+    let beta = |d: f64| (r / d).min(1.0).acos();
+    let phi_q = p.y.atan2(p.x) + sense * beta(p.norm());
+    let phi_t = s.y.atan2(s.x) - sense * beta(s.norm());
+    (sense * (phi_t - phi_q)).rem_euclid(TAU) - PI
+}
+
 /// A wrap over a cylinder, in the cylinder's frame.
 #[derive(Clone, Copy, Debug)]
 pub struct CylinderWrap {
@@ -115,6 +140,17 @@ impl CylinderWrap {
                 self.z_q + (self.z_t - self.z_q) * f,
             )
         })
+    }
+
+    /// ∂L/∂r with the ends held: the belt result ∂l/∂r = Δ for the planar length l, times
+    /// ∂L/∂l = l/L.
+    pub fn d_length_d_radius(&self) -> f64 {
+        let l = self.planar.a + self.radius * self.planar.delta + self.planar.b;
+        if self.length > 0.0 {
+            self.planar.delta * l / self.length
+        } else {
+            0.0
+        }
     }
 
     /// Arc angle, rad.

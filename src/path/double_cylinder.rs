@@ -2,12 +2,15 @@
 //! cylinder, runs straight to the V cylinder, wraps it, and goes on to the insertion. Each
 //! cylinder may sit on its own body and may or may not be touched.
 //!
-//! The connecting segment must be tangent to both cylinders. Holding the point where the path
-//! meets V fixed, the best wrap over U is the single-cylinder geodesic; holding the point where
-//! it leaves U fixed, likewise over V. Alternating the two shortens the path every time and
-//! converges to the shortest path over both (block-coordinate descent on the length); every
-//! evaluation starts from the same guess, so the result depends on the pose only.
+//! Four paths are built — straight, over U alone, over V alone, over both — and the shortest one
+//! the contact rules allow is taken (`choose`). Over both, the connecting segment must be tangent
+//! to both cylinders: holding the point where the path meets V fixed, the best wrap over U is the
+//! single-cylinder geodesic; holding the point where it leaves U fixed, likewise over V.
+//! Alternating the two shortens the path every time and converges to the path over both
+//! (block-coordinate descent on the length). Every evaluation starts from the same guesses, so
+//! the result depends on the pose only.
 
+use super::shrink::{End, Radius, Shape};
 use super::{PathFlags, Placement, Walk, cylinder, samples};
 use crate::kinematics::Frames;
 use crate::model::{BodyIndex, CylinderObstacle};
@@ -18,6 +21,7 @@ const MAX_ITERATIONS: usize = 500;
 const TOLERANCE: f64 = 1e-14;
 
 /// A wrap over one cylinder, in ground, or the straight line when it does not touch.
+#[derive(Clone, Copy)]
 struct Leg {
     wrap: Option<cylinder::CylinderWrap>,
     /// Where the path leaves this cylinder (T) or, untouched, its start.
@@ -26,26 +30,163 @@ struct Leg {
     entry: Vector3<f64>,
 }
 
-fn leg(o: &Placement, c: &CylinderObstacle, from: &Vector3<f64>, to: &Vector3<f64>) -> Leg {
-    let (a, b) = (o.to_local(from), o.to_local(to));
-    if a.xy().norm() < c.radius || b.xy().norm() < c.radius {
-        return Leg {
+impl Leg {
+    fn straight(from: &Vector3<f64>, to: &Vector3<f64>) -> Leg {
+        Leg {
             wrap: None,
             exit: *from,
             entry: *to,
-        };
+        }
     }
-    match cylinder::wrap(&a, &b, c.radius, c.sense) {
-        Some(w) => Leg {
-            exit: o.to_ground(&w.t),
-            entry: o.to_ground(&w.q),
-            wrap: Some(w),
-        },
-        None => Leg {
-            wrap: None,
-            exit: *from,
-            entry: *to,
-        },
+
+    fn length(&self, from: &Vector3<f64>, to: &Vector3<f64>) -> f64 {
+        self.wrap.map_or((to - from).norm(), |w| w.length)
+    }
+}
+
+/// One cylinder at this pose: its placement, its radius (shrunk so that no attachment is inside
+/// it) and its sense.
+struct Side {
+    o: Placement,
+    r: Radius,
+    sense: f64,
+    /// The closest any decision on this cylinder came to the half-turn switch, rad.
+    margin: std::cell::Cell<f64>,
+}
+
+impl Side {
+    /// The leg from `from` to `to`. A meeting point inside the cylinder (the two overlap there)
+    /// leaves it straight.
+    fn leg(&self, from: &Vector3<f64>, to: &Vector3<f64>) -> Leg {
+        let (a, b) = (self.o.to_local(from), self.o.to_local(to));
+        let r = self.r.radius;
+        let on = r * (1.0 - 1e-12);
+        if r <= 0.0 || a.xy().norm() < on || b.xy().norm() < on {
+            return Leg::straight(from, to);
+        }
+        let margin = cylinder::half_turn_margin(a.xy(), b.xy(), r, self.sense);
+        self.margin.set(self.margin.get().min(margin));
+        match cylinder::wrap(&a, &b, r, self.sense) {
+            Some(w) => Leg {
+                exit: self.o.to_ground(&w.t),
+                entry: self.o.to_ground(&w.q),
+                wrap: Some(w),
+            },
+            None => Leg::straight(from, to),
+        }
+    }
+
+    /// Whether the cylinder leaves the straight segment `from` → `to` alone. An end inside it
+    /// shrinks it for this decision as an attachment does (`shrink`), so that the decision
+    /// changes only where an arc starts from zero or reaches half a turn.
+    fn clear(&self, from: &Vector3<f64>, to: &Vector3<f64>) -> bool {
+        let (a, b) = (self.o.to_local(from), self.o.to_local(to));
+        let r = Radius::new(Shape::Cylinder, self.r.radius, &a, &b).radius;
+        if r <= 0.0 {
+            return true;
+        }
+        let margin = cylinder::half_turn_margin(a.xy(), b.xy(), r, self.sense);
+        self.margin.set(self.margin.get().min(margin));
+        cylinder::wrap(&a, &b, r, self.sense).is_none()
+    }
+}
+
+/// A path over the two: U's leg from P to `meet_v`, V's leg from where U's ends to S.
+#[derive(Clone, Copy)]
+struct Candidate {
+    lu: Leg,
+    lv: Leg,
+    meet_v: Vector3<f64>,
+    length: f64,
+}
+
+impl Candidate {
+    fn new(lu: Leg, lv: Leg, meet_v: Vector3<f64>, p: &Vector3<f64>, s: &Vector3<f64>) -> Self {
+        // The straight stretch from U's exit to V's entry is in both legs.
+        let length = lu.length(p, &meet_v) + lv.length(&lu.exit, s) - (meet_v - lu.exit).norm();
+        Candidate {
+            lu,
+            lv,
+            meet_v,
+            length,
+        }
+    }
+}
+
+/// The path touching both: alternate U from P to the meeting point on V, then V from the point
+/// leaving U to S, starting from `meet_v`.
+fn both(
+    u: &Side,
+    v: &Side,
+    p: &Vector3<f64>,
+    s: &Vector3<f64>,
+    mut meet_v: Vector3<f64>,
+) -> Candidate {
+    let mut lu = u.leg(p, &meet_v);
+    let mut lv = v.leg(&lu.exit, s);
+    for _ in 0..MAX_ITERATIONS {
+        let next = lv.entry;
+        if (next - meet_v).norm() <= TOLERANCE {
+            break;
+        }
+        meet_v = next;
+        lu = u.leg(p, &meet_v);
+        lv = v.leg(&lu.exit, s);
+    }
+    Candidate::new(lu, lv, meet_v, p, s)
+}
+
+/// The shortest of the paths the contact rules allow, and whether it is out of order.
+///
+/// The paths: straight, over U alone, over V alone, over both (U then V). Each is a geodesic
+/// over the cylinders it wraps, and it is *allowed* when every cylinder leaves alone the straight
+/// stretches it does not wrap (U the stretch after V, V the stretch before U, either any stretch
+/// when not wrapped). Where a path starts or stops touching a cylinder its arc is zero and its
+/// length is its neighbour's, so the choice is continuous except where a decision reaches the
+/// half-turn switch (`half_turn_margin`). Where no path is allowed — the path would have to meet
+/// V before U, which the obstacle's order cannot route — the shortest path that respects only
+/// Garner & Pandy's order (U not checked after V, nor V before U) is taken and flagged.
+fn choose(u: &Side, v: &Side, p: &Vector3<f64>, s: &Vector3<f64>) -> (Candidate, bool) {
+    let mut allowed: Vec<Candidate> = Vec::with_capacity(4);
+    let mut ordered: Vec<Candidate> = Vec::with_capacity(4);
+    let straight = Leg::straight(p, s);
+    let (u_clear, v_clear) = (u.clear(p, s), v.clear(p, s));
+    if u_clear && v_clear {
+        allowed.push(Candidate::new(straight, straight, *s, p, s));
+    }
+    let over_u = u.leg(p, s);
+    if !u_clear && v.clear(&over_u.exit, s) {
+        let c = Candidate::new(over_u, Leg::straight(&over_u.exit, s), *s, p, s);
+        ordered.push(c);
+        if v.clear(p, &over_u.entry) {
+            allowed.push(c);
+        }
+    }
+    let over_v = v.leg(p, s);
+    if !v_clear && u.clear(p, &over_v.entry) {
+        let c = Candidate::new(Leg::straight(p, &over_v.entry), over_v, over_v.entry, p, s);
+        ordered.push(c);
+        if u.clear(&over_v.exit, s) {
+            allowed.push(c);
+        }
+    }
+    let mut twice = both(u, v, p, s, *s);
+    if (twice.lu.wrap.is_none() || twice.lv.wrap.is_none()) && over_v.wrap.is_some() {
+        twice = both(u, v, p, s, over_v.entry);
+    }
+    if let (Some(_), Some(_)) = (twice.lu.wrap, twice.lv.wrap) {
+        ordered.push(twice);
+        if v.clear(p, &twice.lu.entry) && u.clear(&twice.lv.exit, s) {
+            allowed.push(twice);
+        }
+    }
+    let shortest = |c: Vec<Candidate>| {
+        c.into_iter()
+            .reduce(|a, b| if b.length < a.length { b } else { a })
+    };
+    match shortest(allowed) {
+        Some(c) => (c, false),
+        None => (shortest(ordered).unwrap_or(twice), true),
     }
 }
 
@@ -65,25 +206,30 @@ pub fn walk(
     sb: BodyIndex,
     s: &Vector3<f64>,
 ) -> PathFlags {
-    let (ou, ov) = (
-        Placement::new(frames, &u.frame),
-        Placement::new(frames, &v.frame),
-    );
-    let inside = [(&ou, u, p), (&ou, u, s), (&ov, v, p), (&ov, v, s)]
-        .iter()
-        .any(|(o, c, x)| o.to_local(x).xy().norm() < c.radius);
-    // Alternate: U from P to the meeting point on V, then V from the point leaving U to S.
-    let mut meet_v = *s;
-    let mut lu = leg(&ou, u, p, &meet_v);
-    let mut lv = leg(&ov, v, &lu.exit, s);
-    for _ in 0..MAX_ITERATIONS {
-        let next = lv.entry;
-        if (next - meet_v).norm() <= TOLERANCE {
-            break;
+    // Each cylinder shrunk so that neither attachment lies inside it (`shrink`).
+    let side = |c: &CylinderObstacle| {
+        let o = Placement::new(frames, &c.frame);
+        let r = Radius::new(Shape::Cylinder, c.radius, &o.to_local(p), &o.to_local(s));
+        Side {
+            o,
+            r,
+            sense: c.sense,
+            margin: std::cell::Cell::new(f64::INFINITY),
         }
-        meet_v = next;
-        lu = leg(&ou, u, p, &meet_v);
-        lv = leg(&ov, v, &lu.exit, s);
+    };
+    let (su, sv) = (side(u), side(v));
+    let (path, out_of_order) = choose(&su, &sv, p, s);
+    let Candidate { lu, lv, meet_v, .. } = path;
+    let (ou, ov) = (su.o, sv.o);
+    for (side, l) in [(&su, &lu), (&sv, &lv)] {
+        let Some(w) = &l.wrap else { continue };
+        if let Some((end, g)) = side.r.pull(w.d_length_d_radius()) {
+            let (body, x) = match end {
+                End::Origin => (pb, p),
+                End::Insertion => (sb, s),
+            };
+            walk.pull(body, side.o.body, x, &side.o.dir_to_ground(&g));
+        }
     }
     // Walk it: P → (U) → the connecting segment → (V) → S.
     let mut at = (pb, *p);
@@ -132,7 +278,9 @@ pub fn walk(
         walk.segment(ov.body, &h, sb, s, &ov.dir_to_ground(&w.e_s));
     }
     PathFlags {
-        inside_obstacle: inside,
+        half_turn_margin: su.margin.get().min(sv.margin.get()),
+        out_of_order,
+        inside_obstacle: su.r.shrunk() || sv.r.shrunk(),
         in_contact: lu.wrap.is_some() || lv.wrap.is_some(),
     }
 }

@@ -13,24 +13,44 @@ pub mod clearance;
 pub mod cylinder;
 pub mod double_cylinder;
 pub mod segment;
+pub mod shrink;
 pub mod sphere;
 pub mod stub;
 
 use crate::kinematics::{Chains, Frames};
 use crate::model::{Attachment, BodyIndex, Muscle, Obstacle, ObstacleFrame};
 use nalgebra::{Matrix3, Vector3};
+use shrink::{End, Radius, Shape};
 
 /// Arc samples per radian when points are collected for drawing.
 const SAMPLES_PER_RAD: f64 = 16.0 / std::f64::consts::PI;
 
 /// What one path evaluation gives besides the length.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathFlags {
-    /// Some end point lies inside an obstacle's radius, so the obstacle was ignored (the path is
-    /// straight through it): the model's geometry is wrong at this pose.
+    /// Some end point lies inside an obstacle's radius, so the obstacle was shrunk to it
+    /// (`shrink`): the model's geometry is wrong at this pose.
     pub inside_obstacle: bool,
     /// Whether the path touches its obstacle at this pose.
     pub in_contact: bool,
+    /// How close the path's contact decisions came to a cylinder's half-turn switch, rad
+    /// (`cylinder::half_turn_margin`; infinite when no decision has one): the length may jump
+    /// only where this reaches zero.
+    pub half_turn_margin: f64,
+    /// A double cylinder's path would have to meet V before U, which its order cannot route
+    /// (`double_cylinder::choose`): the length may jump where this changes.
+    pub out_of_order: bool,
+}
+
+impl Default for PathFlags {
+    fn default() -> Self {
+        PathFlags {
+            inside_obstacle: false,
+            in_contact: false,
+            half_turn_margin: f64::INFINITY,
+            out_of_order: false,
+        }
+    }
 }
 
 /// The obstacle frame in ground: rotation obstacle → ground and origin.
@@ -94,6 +114,20 @@ impl<'a> Walk<'a> {
         self.point(b);
     }
 
+    /// The part of the length's gradient `g` at end point `x` that comes through an obstacle's
+    /// radius (`shrink`): ρ is measured from the obstacle, so the obstacle's body takes it
+    /// with the opposite sign.
+    pub fn pull(
+        &mut self,
+        end_body: BodyIndex,
+        obstacle_body: BodyIndex,
+        x: &Vector3<f64>,
+        g: &Vector3<f64>,
+    ) {
+        self.force(end_body, x, &-g);
+        self.force(obstacle_body, x, g);
+    }
+
     /// Length travelled on a surface (no force: the surface's share is at the contact points).
     pub fn surface(&mut self, length: f64, points: impl Iterator<Item = Vector3<f64>>) {
         self.length += length;
@@ -148,6 +182,8 @@ pub fn evaluate(
                 let f = wrap_segment(&mut walk, frames, obstacle, a.body, &prev, b.body, &next);
                 flags.inside_obstacle |= f.inside_obstacle;
                 flags.in_contact |= f.in_contact;
+                flags.half_turn_margin = flags.half_turn_margin.min(f.half_turn_margin);
+                flags.out_of_order |= f.out_of_order;
             }
             _ => {
                 let d = next - prev;
@@ -175,6 +211,17 @@ impl Wrapped {
             Wrapped::Cylinder(w) => (w.q, w.t, w.e_p, w.e_s, w.length),
             Wrapped::Sphere(w) => (w.q, w.t, w.e_p, w.e_s, w.length),
             Wrapped::Stub(w) => (w.first_contact, w.last_contact, w.e_p, w.e_s, w.length),
+        }
+    }
+
+    /// ∂L/∂r with the ends `p`, `s` held (obstacle frame).
+    fn d_length_d_radius(&self, p: &Vector3<f64>, s: &Vector3<f64>, r: f64) -> f64 {
+        match self {
+            Wrapped::Cylinder(w) => w.d_length_d_radius(),
+            Wrapped::Sphere(w) => w.delta(),
+            Wrapped::Stub(w) => {
+                shrink::d_length_d_radius_scaling(w.length, p, s, &w.e_p, &w.e_s, r)
+            }
         }
     }
 
@@ -207,41 +254,39 @@ fn wrap_segment(
     sb: BodyIndex,
     s: &Vector3<f64>,
 ) -> PathFlags {
-    let frame = match obstacle {
+    let (frame, shape, model_radius) = match obstacle {
         Obstacle::DoubleCylinder { u, v } => {
             return double_cylinder::walk(walk, frames, u, v, pb, p, sb, s);
         }
-        Obstacle::Cylinder(c) => &c.frame,
-        Obstacle::Sphere { frame, .. } | Obstacle::Stub { frame, .. } => frame,
+        Obstacle::Cylinder(c) => (&c.frame, Shape::Cylinder, c.radius),
+        Obstacle::Sphere { frame, radius } => (frame, Shape::Sphere, *radius),
+        Obstacle::Stub { frame, radius, .. } => (frame, Shape::Stub, *radius),
     };
     let o = Placement::new(frames, frame);
     let (lp, ls) = (o.to_local(p), o.to_local(s));
-    // An end point inside the obstacle leaves it inactive (flagged): no tangent exists.
-    let inside = |x: &Vector3<f64>| match obstacle {
-        Obstacle::Cylinder(c) => x.xy().norm() < c.radius,
-        Obstacle::Sphere { radius, .. } => x.norm() < *radius,
-        Obstacle::Stub { radius, .. } => {
-            if x.z > 0.0 {
-                x.norm() < *radius
-            } else {
-                x.xy().norm() < *radius
-            }
-        }
-        Obstacle::DoubleCylinder { .. } => unreachable!("handled above"),
-    };
-    let wrapped = if inside(&lp) || inside(&ls) {
+    let radius = Radius::new(shape, model_radius, &lp, &ls);
+    let r = radius.radius;
+    // An obstacle shrunk to nothing (an end on its axis or centre) leaves the straight line.
+    let wrapped = if r <= model_radius * 1e-12 {
         None
     } else {
         match obstacle {
-            Obstacle::Cylinder(c) => {
-                cylinder::wrap(&lp, &ls, c.radius, c.sense).map(Wrapped::Cylinder)
-            }
-            Obstacle::Sphere { radius, .. } => sphere::wrap(&lp, &ls, *radius).map(Wrapped::Sphere),
-            Obstacle::Stub { radius, sense, .. } => {
-                stub::wrap(&lp, &ls, *radius, *sense).map(Wrapped::Stub)
-            }
+            Obstacle::Cylinder(c) => cylinder::wrap(&lp, &ls, r, c.sense).map(Wrapped::Cylinder),
+            Obstacle::Sphere { .. } => sphere::wrap(&lp, &ls, r).map(Wrapped::Sphere),
+            Obstacle::Stub { sense, .. } => stub::wrap(&lp, &ls, r, *sense).map(Wrapped::Stub),
             Obstacle::DoubleCylinder { .. } => unreachable!("handled above"),
         }
+    };
+    let half_turn_margin = match obstacle {
+        Obstacle::Cylinder(c) => cylinder::half_turn_margin(lp.xy(), ls.xy(), r, c.sense),
+        Obstacle::Stub { sense, .. } => stub::half_turn_margin(&lp, &ls, r, *sense),
+        _ => f64::INFINITY,
+    };
+    let flags = PathFlags {
+        inside_obstacle: radius.shrunk(),
+        in_contact: wrapped.is_some(),
+        half_turn_margin,
+        out_of_order: false,
     };
     let Some(w) = wrapped else {
         let d = s - p;
@@ -253,12 +298,16 @@ fn wrap_segment(
             s,
             &if n > 0.0 { d / n } else { Vector3::zeros() },
         );
-        return PathFlags {
-            inside_obstacle: inside(&lp) || inside(&ls),
-            in_contact: false,
-        };
+        return flags;
     };
     let (q, t, e_p, e_s, length) = w.contact();
+    if let Some((end, g)) = radius.pull(w.d_length_d_radius(&lp, &ls, r)) {
+        let (body, x) = match end {
+            End::Origin => (pb, p),
+            End::Insertion => (sb, s),
+        };
+        walk.pull(body, o.body, x, &o.dir_to_ground(&g));
+    }
     let (q, t) = (o.to_ground(&q), o.to_ground(&t));
     walk.segment(pb, p, o.body, &q, &o.dir_to_ground(&e_p));
     let points: Vec<Vector3<f64>> = if walk.wants_points() {
@@ -271,10 +320,7 @@ fn wrap_segment(
         points.into_iter().skip(1),
     );
     walk.segment(o.body, &t, sb, s, &o.dir_to_ground(&e_s));
-    PathFlags {
-        inside_obstacle: false,
-        in_contact: true,
-    }
+    flags
 }
 
 /// Lengths and moment arms of every muscle of a model at one pose, with buffers kept between

@@ -9,7 +9,10 @@
 
 use super::{cylinder, sphere};
 use nalgebra::Vector3;
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::PI;
+
+/// Step of the search for the seam angle's bracket, rad.
+const BRACKET_STEP: f64 = 0.05;
 
 /// One piece of a stub wrap, in the stub frame.
 #[derive(Clone, Copy, Debug)]
@@ -106,6 +109,16 @@ pub fn wrap(p: &Vector3<f64>, s: &Vector3<f64>, r: f64, sense: f64) -> Option<St
     crossing(p, s, r, sense, cap_first, guess)
 }
 
+/// The stub's cylinder's distance from the half-turn switch (`cylinder::half_turn_margin`),
+/// where its path would run below the seam.
+pub fn half_turn_margin(p: &Vector3<f64>, s: &Vector3<f64>, r: f64, sense: f64) -> f64 {
+    if p.z.min(s.z) < 0.0 {
+        cylinder::half_turn_margin(p.xy(), s.xy(), r, sense)
+    } else {
+        f64::INFINITY
+    }
+}
+
 fn single(piece: Piece) -> StubWrap {
     let (length, e_p, e_s, q, t) = match piece {
         Piece::Cylinder(w) => (w.length, w.e_p, w.e_s, w.q, w.t),
@@ -152,24 +165,31 @@ fn crossing(
     guess: f64,
 ) -> Option<StubWrap> {
     let f = |psi: f64| through(p, s, r, sense, cap_first, psi).1;
-    // Bracket the stationary point: dL/dψ goes from negative to positive at a minimum.
-    let mut lo = guess - 0.05;
-    let mut hi = guess + 0.05;
-    let (mut flo, mut fhi) = (f(lo), f(hi));
-    let mut widen = 0;
-    while !(flo <= 0.0 && fhi >= 0.0) {
-        widen += 1;
-        if widen > 20 || hi - lo > 2.0 * FRAC_PI_2 * 2.0 {
+    // Bracket the nearest minimum downhill from the guess (dL/dψ from negative to positive):
+    // widening both ends at once could step over it to a maximum beyond.
+    let f0 = f(guess);
+    let dir = if f0 < 0.0 { 1.0 } else { -1.0 };
+    let (mut a, mut fa) = (guess, f0);
+    let (mut lo, mut flo, mut hi, mut fhi);
+    loop {
+        if fa == 0.0 {
+            (lo, flo, hi, fhi) = (a, fa, a, fa);
+            break;
+        }
+        let b = a + dir * BRACKET_STEP;
+        if (b - guess).abs() > PI {
             return None;
         }
-        if flo > 0.0 {
-            lo -= 0.1 * widen as f64;
-            flo = f(lo);
+        let fb = f(b);
+        if dir * fb >= 0.0 {
+            (lo, flo, hi, fhi) = if dir > 0.0 {
+                (a, fa, b, fb)
+            } else {
+                (b, fb, a, fa)
+            };
+            break;
         }
-        if fhi < 0.0 {
-            hi += 0.1 * widen as f64;
-            fhi = f(hi);
-        }
+        (a, fa) = (b, fb);
     }
     // Illinois false position: superlinear and always inside the bracket.
     let mut side = 0;

@@ -61,14 +61,11 @@ pub fn evaluate(model: &Model, q: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>, MusclePat
 }
 
 /// Checks every analytic moment arm of `model` at `q` against central differences (h = 1e-6) to
-/// 1e-6 m, skipping paths with an end inside their obstacle; returns the worst difference.
+/// 1e-6 m (paths with an end inside their obstacle included); returns the worst difference.
 pub fn assert_moment_arms_match_central_differences(model: &Model, q: &[f64]) -> f64 {
-    let (_, ma, paths) = evaluate(model, q);
+    let (_, ma, _) = evaluate(model, q);
     let mut worst = 0.0f64;
     for (i, row) in ma.iter().enumerate() {
-        if paths.flags[i].inside_obstacle {
-            continue;
-        }
         for (j, analytic) in row.iter().enumerate() {
             let fd = fd_moment_arm(model, q, i, j, 1e-6);
             let err = (analytic - fd).abs();
