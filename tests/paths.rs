@@ -358,6 +358,20 @@ fn a_stub_crossing_has_no_rounding_dips() {
     }
 }
 
+/// The coordinate whose sweep takes ltdi's insertion across the chest cylinder's radius
+/// (ac_lateral_rotation) and the pose it is swept from (the solved default).
+fn ltdi_crossing(m: &model_tool::model::Model) -> (usize, Vec<f64>) {
+    let k = m
+        .coordinates
+        .iter()
+        .position(|c| c.name == "ac_lateral_rotation")
+        .unwrap();
+    let rest = model_tool::kinematics::ConstraintSolver::new(m)
+        .unwrap()
+        .default_pose;
+    (k, rest)
+}
+
 /// ltdi's insertion crossing the chest (U) cylinder's radius while V is untouched, from the
 /// solved default pose with all nine coordinates given. Dropping U while the end was inside
 /// made the length jump by 11 mm here (0.247277 → 0.258238 m between ac_lateral_rotation
@@ -366,14 +380,7 @@ fn a_stub_crossing_has_no_rounding_dips() {
 fn the_double_cylinder_is_continuous_where_the_insertion_enters_u() {
     let m = model_file("models/shoulder_girdle.xml");
     let i = m.muscles.iter().position(|x| x.name == "ltdi").unwrap();
-    let k = m
-        .coordinates
-        .iter()
-        .position(|c| c.name == "ac_lateral_rotation")
-        .unwrap();
-    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
-        .unwrap()
-        .default_pose;
+    let (k, rest) = ltdi_crossing(&m);
     let at = |delta: f64| {
         let mut q = rest.clone();
         q[k] += delta;
@@ -585,4 +592,56 @@ fn every_coordinate_of_every_model_sweeps_continuously() {
     println!("{steps} steps, {switches} contact-rule switches, branch folds {total}: {folds:?}");
     assert!(switches > 0, "the sweeps should meet the half-turn switch");
     assert!(total <= FOLDS, "{total} branch folds (documented: {FOLDS})");
+}
+
+/// Through the binary: `inspect` of ltdi across its insertion's crossing into the chest
+/// cylinder's radius (between ac_lateral_rotation −0.1364 and −0.1363 from rest, where the length
+/// jumped 11 mm), in 1e-5 rad steps: every step of the reported length is within what the
+/// reported moment arms allow.
+#[test]
+fn inspect_reports_a_continuous_crossing() {
+    let m = model_file("models/shoulder_girdle.xml");
+    let (k, rest) = ltdi_crossing(&m);
+    let h = 1e-5;
+    let poses: Vec<Vec<f64>> = (0..=100)
+        .map(|step| {
+            let mut q = rest.clone();
+            q[k] += -0.1370 + step as f64 * h;
+            q
+        })
+        .collect();
+    let dir = common::test_dir("inspect_crossing");
+    let file = dir.join("poses.csv");
+    std::fs::write(&file, common::poses_csv(&m, &poses)).unwrap();
+    let out = common::tool(&[
+        "inspect",
+        "models/shoulder_girdle.xml",
+        "--poses",
+        file.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let text = common::stdout(&out);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (muscle, length, arm) = (
+        column("muscle"),
+        column("length_m"),
+        column("ma_ac_lateral_rotation"),
+    );
+    let ltdi: Vec<(f64, f64)> = lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|cells| cells[muscle] == "ltdi")
+        .map(|cells| (cells[length].parse().unwrap(), cells[arm].parse().unwrap()))
+        .collect();
+    assert_eq!(ltdi.len(), poses.len());
+    for (step, w) in ltdi.windows(2).enumerate() {
+        let allowed = 2.0 * h * w[0].1.abs().max(w[1].1.abs()) + 1e-9;
+        assert!(
+            (w[1].0 - w[0].0).abs() <= allowed,
+            "step {step}: {} → {}",
+            w[0].0,
+            w[1].0
+        );
+    }
 }

@@ -28,12 +28,28 @@ pub struct Planar {
 /// The circle wrap from `p` to `s` in sense `sense` (+1 counter-clockwise), or `None` when the
 /// straight line is the path (no contact, or an end point within the radius).
 pub fn planar_wrap(p: Vector2<f64>, s: Vector2<f64>, r: f64, sense: f64) -> Option<Planar> {
+    planar_decision(p, s, r, sense).0
+}
+
+/// The contact decision for `p` → `s`: the wrap or `None`, and how far the decision is from
+/// Garner & Pandy's half-turn switch, rad: π − Δ where the path wraps, Δ − π where going round
+/// in the prescribed sense would take half a turn or more (the path is then held straight,
+/// through the cylinder or past its other side), and infinite where the straight line clears the
+/// cylinder on the prescribed side (lift-off) or an end is inside. The length jumps where the
+/// margin reaches zero: a prescribed side forces one such switch per turn of an end about the
+/// axis (docs/paths.md, Cylinder).
+pub fn planar_decision(
+    p: Vector2<f64>,
+    s: Vector2<f64>,
+    r: f64,
+    sense: f64,
+) -> (Option<Planar>, f64) {
     // An end point on the surface (to rounding) is on it, not inside: a seam or contact point
     // handed in by a composite obstacle.
     let on = r * (1.0 - 1e-12);
     let (dp, ds) = (p.norm(), s.norm());
     if dp < on || ds < on {
-        return None;
+        return (None, f64::INFINITY);
     }
     // Snapped onto the surface there: acos(r/d) near d = r turns a rounding error of 1e-16 in d
     // into 1e-8 rad of tangent angle, which moved a stub's seam point off both its pieces.
@@ -45,36 +61,20 @@ pub fn planar_wrap(p: Vector2<f64>, s: Vector2<f64>, r: f64, sense: f64) -> Opti
     let phi_t = s.y.atan2(s.x) - sense * beta_s;
     let delta = (sense * (phi_t - phi_q)).rem_euclid(TAU);
     if delta <= 0.0 || delta >= PI {
-        return None;
+        let clears = super::segment::nearest_to_origin(&p, &s).norm() >= r;
+        // A straight segment sweeps its angle about the axis in one direction: the sign of
+        // p × s. Clearing on the prescribed side is lift-off, far from the switch.
+        let lift_off = clears && sense * (p.x * s.y - p.y * s.x) > 0.0;
+        let margin = if lift_off || delta <= 0.0 {
+            f64::INFINITY
+        } else {
+            delta - PI
+        };
+        return (None, margin);
     }
     let a = (dp * dp - r * r).max(0.0).sqrt();
     let b = (ds * ds - r * r).max(0.0).sqrt();
-    Some(Planar { phi_q, delta, a, b })
-}
-
-/// How far the contact decision for `p` → `s` is from Garner & Pandy's half-turn switch, rad:
-/// π − Δ where the path wraps, Δ − π where going round in the prescribed sense would take half a
-/// turn or more (the path is then held straight, through the cylinder or past its other side),
-/// and infinite where the straight line clears the cylinder on the prescribed side (lift-off) or
-/// an end is inside. The length jumps where this reaches zero: a prescribed side forces one such
-/// switch per turn of an end about the axis (docs/paths.md, Cylinder).
-pub fn half_turn_margin(p: Vector2<f64>, s: Vector2<f64>, r: f64, sense: f64) -> f64 {
-    if let Some(w) = planar_wrap(p, s, r, sense) {
-        return PI - w.delta;
-    }
-    let on = r * (1.0 - 1e-12);
-    if p.norm() < on || s.norm() < on {
-        return f64::INFINITY;
-    }
-    let clears = super::segment::nearest_to_origin(&p, &s).norm() >= r;
-    // A straight segment sweeps its angle about the axis in one direction: the sign of p × s.
-    if clears && sense * (p.x * s.y - p.y * s.x) > 0.0 {
-        return f64::INFINITY;
-    }
-    let beta = |d: f64| (r / d).min(1.0).acos();
-    let phi_q = p.y.atan2(p.x) + sense * beta(p.norm());
-    let phi_t = s.y.atan2(s.x) - sense * beta(s.norm());
-    (sense * (phi_t - phi_q)).rem_euclid(TAU) - PI
+    (Some(Planar { phi_q, delta, a, b }), PI - delta)
 }
 
 /// A wrap over a cylinder, in the cylinder's frame.
@@ -97,7 +97,22 @@ pub struct CylinderWrap {
 /// The geodesic from `p` to `s` over the cylinder of radius `r` about the z axis, or `None` for
 /// the straight line.
 pub fn wrap(p: &Vector3<f64>, s: &Vector3<f64>, r: f64, sense: f64) -> Option<CylinderWrap> {
-    let planar = planar_wrap(p.xy(), s.xy(), r, sense)?;
+    decide(p, s, r, sense).0
+}
+
+/// [`wrap`], with the decision's distance from the half-turn switch ([`planar_decision`]).
+pub fn decide(
+    p: &Vector3<f64>,
+    s: &Vector3<f64>,
+    r: f64,
+    sense: f64,
+) -> (Option<CylinderWrap>, f64) {
+    let (planar, margin) = planar_decision(p.xy(), s.xy(), r, sense);
+    (planar.map(|planar| helix(p, s, r, sense, planar)), margin)
+}
+
+/// The helix over the planar wrap `planar`.
+fn helix(p: &Vector3<f64>, s: &Vector3<f64>, r: f64, sense: f64, planar: Planar) -> CylinderWrap {
     let l = planar.a + r * planar.delta + planar.b;
     let dz = s.z - p.z;
     let length = l.hypot(dz);
@@ -114,7 +129,7 @@ pub fn wrap(p: &Vector3<f64>, s: &Vector3<f64>, r: f64, sense: f64) -> Option<Cy
             dz / length,
         )
     };
-    Some(CylinderWrap {
+    CylinderWrap {
         length,
         q,
         t,
@@ -125,7 +140,7 @@ pub fn wrap(p: &Vector3<f64>, s: &Vector3<f64>, r: f64, sense: f64) -> Option<Cy
         radius: r,
         z_q,
         z_t,
-    })
+    }
 }
 
 impl CylinderWrap {

@@ -64,9 +64,9 @@ impl Side {
         if r <= 0.0 || a.xy().norm() < on || b.xy().norm() < on {
             return Leg::straight(from, to);
         }
-        let margin = cylinder::half_turn_margin(a.xy(), b.xy(), r, self.sense);
-        self.margin.set(self.margin.get().min(margin));
-        match cylinder::wrap(&a, &b, r, self.sense) {
+        let (wrap, margin) = cylinder::decide(&a, &b, r, self.sense);
+        self.note(margin);
+        match wrap {
             Some(w) => Leg {
                 exit: self.o.to_ground(&w.t),
                 entry: self.o.to_ground(&w.q),
@@ -85,9 +85,14 @@ impl Side {
         if r <= 0.0 {
             return true;
         }
-        let margin = cylinder::half_turn_margin(a.xy(), b.xy(), r, self.sense);
+        let (wrap, margin) = cylinder::decide(&a, &b, r, self.sense);
+        self.note(margin);
+        wrap.is_none()
+    }
+
+    /// Keeps the closest approach to the half-turn switch of any decision.
+    fn note(&self, margin: f64) {
         self.margin.set(self.margin.get().min(margin));
-        cylinder::wrap(&a, &b, r, self.sense).is_none()
     }
 }
 
@@ -143,31 +148,37 @@ fn both(
 /// stretches it does not wrap (U the stretch after V, V the stretch before U, either any stretch
 /// when not wrapped). Where a path starts or stops touching a cylinder its arc is zero and its
 /// length is its neighbour's, so the choice is continuous except where a decision reaches the
-/// half-turn switch (`half_turn_margin`). Where no path is allowed — the path would have to meet
+/// half-turn switch (`cylinder::planar_decision`). Where no path is allowed — the path would have to meet
 /// V before U, which the obstacle's order cannot route — the shortest path that respects only
 /// Garner & Pandy's order (U not checked after V, nor V before U) is taken and flagged.
 fn choose(u: &Side, v: &Side, p: &Vector3<f64>, s: &Vector3<f64>) -> (Candidate, bool) {
-    let mut allowed: Vec<Candidate> = Vec::with_capacity(4);
-    let mut ordered: Vec<Candidate> = Vec::with_capacity(4);
-    let straight = Leg::straight(p, s);
-    let (u_clear, v_clear) = (u.clear(p, s), v.clear(p, s));
+    // The shortest allowed path, and the shortest in Garner & Pandy's order.
+    let (mut allowed, mut ordered): (Option<Candidate>, Option<Candidate>) = (None, None);
+    let keep = |best: &mut Option<Candidate>, c: Candidate| {
+        if best.is_none_or(|b| c.length < b.length) {
+            *best = Some(c);
+        }
+    };
+    // Both cylinders are shrunk by P and S already, so their legs over P → S decide the
+    // straight line too.
+    let (over_u, over_v) = (u.leg(p, s), v.leg(p, s));
+    let (u_clear, v_clear) = (over_u.wrap.is_none(), over_v.wrap.is_none());
     if u_clear && v_clear {
-        allowed.push(Candidate::new(straight, straight, *s, p, s));
+        let straight = Leg::straight(p, s);
+        keep(&mut allowed, Candidate::new(straight, straight, *s, p, s));
     }
-    let over_u = u.leg(p, s);
     if !u_clear && v.clear(&over_u.exit, s) {
         let c = Candidate::new(over_u, Leg::straight(&over_u.exit, s), *s, p, s);
-        ordered.push(c);
+        keep(&mut ordered, c);
         if v.clear(p, &over_u.entry) {
-            allowed.push(c);
+            keep(&mut allowed, c);
         }
     }
-    let over_v = v.leg(p, s);
     if !v_clear && u.clear(p, &over_v.entry) {
         let c = Candidate::new(Leg::straight(p, &over_v.entry), over_v, over_v.entry, p, s);
-        ordered.push(c);
+        keep(&mut ordered, c);
         if u.clear(&over_v.exit, s) {
-            allowed.push(c);
+            keep(&mut allowed, c);
         }
     }
     let mut twice = both(u, v, p, s, *s);
@@ -175,18 +186,14 @@ fn choose(u: &Side, v: &Side, p: &Vector3<f64>, s: &Vector3<f64>) -> (Candidate,
         twice = both(u, v, p, s, over_v.entry);
     }
     if let (Some(_), Some(_)) = (twice.lu.wrap, twice.lv.wrap) {
-        ordered.push(twice);
+        keep(&mut ordered, twice);
         if v.clear(p, &twice.lu.entry) && u.clear(&twice.lv.exit, s) {
-            allowed.push(twice);
+            keep(&mut allowed, twice);
         }
     }
-    let shortest = |c: Vec<Candidate>| {
-        c.into_iter()
-            .reduce(|a, b| if b.length < a.length { b } else { a })
-    };
-    match shortest(allowed) {
+    match allowed {
         Some(c) => (c, false),
-        None => (shortest(ordered).unwrap_or(twice), true),
+        None => (ordered.unwrap_or(twice), true),
     }
 }
 

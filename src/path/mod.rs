@@ -34,7 +34,7 @@ pub struct PathFlags {
     /// Whether the path touches its obstacle at this pose.
     pub in_contact: bool,
     /// How close the path's contact decisions came to a cylinder's half-turn switch, rad
-    /// (`cylinder::half_turn_margin`; infinite when no decision has one): the length may jump
+    /// (`cylinder::planar_decision`; infinite when no decision has one): the length may jump
     /// only where this reaches zero.
     pub half_turn_margin: f64,
     /// A double cylinder's path would have to meet V before U, which its order cannot route
@@ -267,20 +267,24 @@ fn wrap_segment(
     let radius = Radius::new(shape, model_radius, &lp, &ls);
     let r = radius.radius;
     // An obstacle shrunk to nothing (an end on its axis or centre) leaves the straight line.
-    let wrapped = if r <= model_radius * 1e-12 {
-        None
+    let (wrapped, half_turn_margin) = if r <= model_radius * 1e-12 {
+        (None, f64::INFINITY)
     } else {
         match obstacle {
-            Obstacle::Cylinder(c) => cylinder::wrap(&lp, &ls, r, c.sense).map(Wrapped::Cylinder),
-            Obstacle::Sphere { .. } => sphere::wrap(&lp, &ls, r).map(Wrapped::Sphere),
-            Obstacle::Stub { sense, .. } => stub::wrap(&lp, &ls, r, *sense).map(Wrapped::Stub),
+            Obstacle::Cylinder(c) => {
+                let (w, margin) = cylinder::decide(&lp, &ls, r, c.sense);
+                (w.map(Wrapped::Cylinder), margin)
+            }
+            Obstacle::Sphere { .. } => (
+                sphere::wrap(&lp, &ls, r).map(Wrapped::Sphere),
+                f64::INFINITY,
+            ),
+            Obstacle::Stub { sense, .. } => (
+                stub::wrap(&lp, &ls, r, *sense).map(Wrapped::Stub),
+                stub::half_turn_margin(&lp, &ls, r, *sense),
+            ),
             Obstacle::DoubleCylinder { .. } => unreachable!("handled above"),
         }
-    };
-    let half_turn_margin = match obstacle {
-        Obstacle::Cylinder(c) => cylinder::half_turn_margin(lp.xy(), ls.xy(), r, c.sense),
-        Obstacle::Stub { sense, .. } => stub::half_turn_margin(&lp, &ls, r, *sense),
-        _ => f64::INFINITY,
     };
     let flags = PathFlags {
         inside_obstacle: radius.shrunk(),

@@ -109,11 +109,11 @@ pub fn wrap(p: &Vector3<f64>, s: &Vector3<f64>, r: f64, sense: f64) -> Option<St
     crossing(p, s, r, sense, cap_first, guess)
 }
 
-/// The stub's cylinder's distance from the half-turn switch (`cylinder::half_turn_margin`),
+/// The stub's cylinder's distance from the half-turn switch (`cylinder::planar_decision`),
 /// where its path would run below the seam.
 pub fn half_turn_margin(p: &Vector3<f64>, s: &Vector3<f64>, r: f64, sense: f64) -> f64 {
     if p.z.min(s.z) < 0.0 {
-        cylinder::half_turn_margin(p.xy(), s.xy(), r, sense)
+        cylinder::planar_decision(p.xy(), s.xy(), r, sense).1
     } else {
         f64::INFINITY
     }
