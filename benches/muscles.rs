@@ -44,3 +44,16 @@ fn simulate_12_exercises(bencher: divan::Bencher) {
             .total_abs_error_pct()
     });
 }
+
+/// `simulate --method static` of the 12 exercises (target ≤ 50 ms; read beside
+/// `simulate_12_exercises`, measured in the same run).
+#[divan::bench(sample_count = 10)]
+fn simulate_12_exercises_static(bencher: divan::Bencher) {
+    let m = default_model();
+    let targets = common::garner_shim_targets(&m);
+    bencher.bench_local(|| {
+        model_tool::static_simulation::StaticSimulation::run(&m, divan::black_box(&targets), false)
+            .unwrap()
+            .total_abs_error_pct()
+    });
+}

@@ -240,6 +240,7 @@
       <HumeralAxis joint="glenohumeral" direction="0 -1 0"/>
       <AxialRotation medial="EM" lateral="EL" reference="1 0 0" internal_rotation="0"/>
       <Fixed coordinate="sc_axial_rotation"/>
+      <Stabilised joint="glenohumeral"/>
       <Elevation from="IJ" to="AC" zero="1 0 0" toward="0 1 0" reference="default"/>
       <Protraction from="IJ" to="AC" zero="1 0 0" toward="0 0 -1" reference="default"/>
     </Protocol>
@@ -248,6 +249,7 @@
       <HumeralAxis joint="glenohumeral" direction="0 -1 0"/>
       <AxialRotation medial="EM" lateral="EL" reference="1 0 0" internal_rotation="0"/>
       <Fixed coordinate="sc_axial_rotation"/>
+      <Stabilised joint="glenohumeral"/>
       <Elevation from="IJ" to="AC" zero="1 0 0" toward="0 1 0" reference="default"/>
       <Protraction from="IJ" to="AC" zero="1 0 0" toward="0 0 -1" reference="default"/>
     </Protocol>
@@ -256,6 +258,7 @@
       <HumeralAxis joint="glenohumeral" direction="0 0 -1"/>
       <AxialRotation medial="EM" lateral="EL" reference="1 0 0" internal_rotation="1.047"/>
       <Fixed coordinate="sc_axial_rotation"/>
+      <Stabilised joint="glenohumeral"/>
       <Elevation from="IJ" to="AC" zero="1 0 0" toward="0 1 0" reference="default"/>
       <Protraction from="IJ" to="AC" zero="1 0 0" toward="0 0 -1" reference="default"/>
     </Protocol>
@@ -264,6 +267,7 @@
       <HumeralAxis joint="glenohumeral" direction="0 0 -1"/>
       <AxialRotation medial="EM" lateral="EL" reference="1 0 0" internal_rotation="1.047"/>
       <Fixed coordinate="sc_axial_rotation"/>
+      <Stabilised joint="glenohumeral"/>
       <Elevation from="IJ" to="AC" zero="1 0 0" toward="0 1 0" reference="default"/>
       <Protraction from="IJ" to="AC" zero="1 0 0" toward="0 0 -1" reference="default"/>
     </Protocol>

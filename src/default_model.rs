@@ -737,6 +737,7 @@ fn protocols() -> Vec<Protocol> {
         |name: &str, effort: Effort, direction: [f64; 3], internal_rotation: f64| Protocol {
             name: s(name.to_string()),
             effort: s(effort),
+            method: None,
             apparatus: Apparatus {
                 body: s("humerus".into()),
                 location: s([0.0, -0.289, 0.0]),
@@ -757,6 +758,11 @@ fn protocols() -> Vec<Protocol> {
             fixed: vec![Fixed {
                 coordinate: s("sc_axial_rotation".into()),
                 value: None,
+                at: At::default(),
+            }],
+            // The rotator cuff and deltoid are not in the model (the static method).
+            stabilised: vec![Stabilised {
+                joint: s("glenohumeral".into()),
                 at: At::default(),
             }],
             elevation: measure([0.0, 1.0, 0.0]),

@@ -11,7 +11,7 @@
 //! 6. `muscle`: Hill-type curves and the fibre–tendon equilibrium;
 //! 7. `dynamics`: mass matrix and the apparatus KKT solve;
 //! 8. `exercise`: the posture search and one exercise end to end;
-//! 9. `simulation`: a set of target exercises;
+//! 9. `simulation`, `static_simulation`: a set of target exercises, by either method;
 //! 10. `fit`: the parameter fit and its write-back;
 //! 11. `export`, `report`, `import`: other tools' formats, the outputs for people and scripts;
 //! 12. `default_model`: the recipe of `models/shoulder_girdle.xml`;
@@ -35,5 +35,6 @@ pub mod output;
 pub mod path;
 pub mod report;
 pub mod simulation;
+pub mod static_simulation;
 
 pub use load::{LoadError, Loaded, load_model, load_model_text};

@@ -18,7 +18,7 @@ const LAYERS: &[&[&str]] = &[
     &["muscle"],
     &["dynamics"],
     &["exercise"],
-    &["simulation"],
+    &["simulation", "static_simulation"],
     &["fit"],
     &["export", "report", "import"],
     &["default_model"],

@@ -326,40 +326,55 @@ fn protocol() -> impl Strategy<Value = Protocol> {
             opt(finite()),
             proptest::collection::vec((name(), opt(finite())), 0..3),
         ),
-        (measure(), measure()),
+        (
+            measure(),
+            measure(),
+            opt(prop_oneof![Just(Method::Thesis), Just(Method::Static)]),
+            proptest::collection::vec(name(), 0..2),
+        ),
     )
         .prop_map(
-            |((n, e, ab, al, hj, hd), (med, lat, r, ir, fixed), (el, pr))| Protocol {
-                name: s(n),
-                effort: s(e),
-                apparatus: Apparatus {
-                    body: s(ab),
-                    location: s(al),
-                    at: At::default(),
-                },
-                humeral_axis: HumeralAxis {
-                    joint: s(hj),
-                    direction: s(hd),
-                    at: At::default(),
-                },
-                axial_rotation: AxialRotation {
-                    medial: s(med),
-                    lateral: s(lat),
-                    reference: s(r),
-                    internal_rotation: ir,
-                    at: At::default(),
-                },
-                fixed: fixed
-                    .into_iter()
-                    .map(|(c, v)| Fixed {
-                        coordinate: s(c),
-                        value: v,
+            |((n, e, ab, al, hj, hd), (med, lat, r, ir, fixed), (el, pr, method, stabilised))| {
+                Protocol {
+                    name: s(n),
+                    effort: s(e),
+                    method,
+                    apparatus: Apparatus {
+                        body: s(ab),
+                        location: s(al),
                         at: At::default(),
-                    })
-                    .collect(),
-                elevation: el,
-                protraction: pr,
-                at: At::default(),
+                    },
+                    humeral_axis: HumeralAxis {
+                        joint: s(hj),
+                        direction: s(hd),
+                        at: At::default(),
+                    },
+                    axial_rotation: AxialRotation {
+                        medial: s(med),
+                        lateral: s(lat),
+                        reference: s(r),
+                        internal_rotation: ir,
+                        at: At::default(),
+                    },
+                    fixed: fixed
+                        .into_iter()
+                        .map(|(c, v)| Fixed {
+                            coordinate: s(c),
+                            value: v,
+                            at: At::default(),
+                        })
+                        .collect(),
+                    stabilised: stabilised
+                        .into_iter()
+                        .map(|j| Stabilised {
+                            joint: s(j),
+                            at: At::default(),
+                        })
+                        .collect(),
+                    elevation: el,
+                    protraction: pr,
+                    at: At::default(),
+                }
             },
         )
 }

@@ -1,6 +1,7 @@
 use model_tool::format::targets::read_targets;
 use model_tool::report::simulation::{pretty, to_csv, to_json_value, to_poses_csv, to_tables};
 use model_tool::simulation::{Simulation, SimulationError};
+use model_tool::static_simulation::StaticSimulation;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -10,6 +11,59 @@ pub enum Format {
     Json,
     Csv,
     Poses,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    Thesis,
+    Static,
+}
+
+impl Method {
+    pub fn of(m: model_tool::format::document::Method) -> Self {
+        match m {
+            model_tool::format::document::Method::Thesis => Method::Thesis,
+            model_tool::format::document::Method::Static => Method::Static,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Thesis => "thesis",
+            Method::Static => "static",
+        }
+    }
+}
+
+/// The method of a run: `chosen`, else the targets' protocols' one; an error naming the
+/// protocols when they differ.
+pub fn method_of(
+    model: &model_tool::model::Model,
+    targets: &[model_tool::format::targets::Target],
+    chosen: Option<Method>,
+) -> Result<Method, String> {
+    if let Some(m) = chosen {
+        return Ok(m);
+    }
+    let mut methods: Vec<(Method, &str)> = Vec::new();
+    for t in targets {
+        if let Some(p) = model.protocols.iter().find(|p| p.name == t.protocol) {
+            let m = Method::of(p.method);
+            if !methods.iter().any(|(x, _)| *x == m) {
+                methods.push((m, &p.name));
+            }
+        }
+    }
+    match methods.as_slice() {
+        [] => Ok(Method::Thesis),
+        [(m, _)] => Ok(*m),
+        many => Err(format!(
+            "the targets' protocols use different methods ({}); choose one for the run with --method",
+            many.iter()
+                .map(|(m, p)| format!("'{p}' {}", m.name()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+    }
 }
 
 #[derive(clap::Args, Debug)]
@@ -25,6 +79,11 @@ pub struct Args {
     /// Include gravity (the load cell is otherwise taken as tared with the arm relaxed).
     #[arg(long)]
     gravity: bool,
+    /// How the maximal force is found, for every exercise of this run: `thesis` (constrained
+    /// accelerations) or `static` (static equilibrium, the thorax only pushing). Without it,
+    /// each protocol's `method`, which must then be one for all the targets.
+    #[arg(long, value_enum)]
+    method: Option<Method>,
     /// Write here (atomically) instead of standard output.
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -88,6 +147,16 @@ pub fn run(args: Args) -> ExitCode {
         Ok(t) => t,
         Err(code) => return code,
     };
+    let method = match method_of(&model, &targets.targets, args.method) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("{}: error: {e}", args.model.display());
+            return ExitCode::from(1);
+        }
+    };
+    if method == Method::Static {
+        return run_static(args, outputs, &model, &targets);
+    }
     let simulation = match Simulation::run(&model, &targets.targets, args.gravity) {
         Ok(s) => s,
         Err(e) => {
@@ -98,7 +167,7 @@ pub fn run(args: Args) -> ExitCode {
     let text = match args.format {
         Format::Table => to_tables(&model, &simulation),
         Format::Json => {
-            let options = serde_json::json!({ "gravity": args.gravity });
+            let options = serde_json::json!({ "gravity": args.gravity, "method": "thesis" });
             match super::provenance(options, &[&args.model, &args.targets]) {
                 Ok(p) => {
                     let mut json = to_json_value(&model, &simulation);
@@ -110,6 +179,40 @@ pub fn run(args: Args) -> ExitCode {
         }
         Format::Csv => to_csv(&model, &simulation),
         Format::Poses => to_poses_csv(&model, &simulation),
+    };
+    super::emit(outputs, args.output.as_deref(), &text)
+}
+
+/// `simulate` by the static method.
+fn run_static(
+    args: Args,
+    outputs: super::Outputs,
+    model: &model_tool::model::Model,
+    targets: &Targets,
+) -> ExitCode {
+    use model_tool::report::statics;
+    let simulation = match StaticSimulation::run(model, &targets.targets, args.gravity) {
+        Ok(s) => s,
+        Err(e) => {
+            targets.report(&args.model, &e);
+            return ExitCode::from(1);
+        }
+    };
+    let text = match args.format {
+        Format::Table => statics::to_tables(model, &simulation),
+        Format::Json => {
+            let options = serde_json::json!({ "gravity": args.gravity, "method": "static" });
+            match super::provenance(options, &[&args.model, &args.targets]) {
+                Ok(p) => {
+                    let mut json = statics::to_json_value(model, &simulation);
+                    p.add_to(&mut json);
+                    pretty(&json)
+                }
+                Err(code) => return code,
+            }
+        }
+        Format::Csv => statics::to_csv(model, &simulation),
+        Format::Poses => statics::to_poses_csv(model, &simulation),
     };
     super::emit(outputs, args.output.as_deref(), &text)
 }

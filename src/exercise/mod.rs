@@ -9,6 +9,7 @@ pub mod local;
 mod maximum;
 pub mod posture;
 pub mod slide;
+pub mod statics;
 
 use crate::dynamics::{Apparatus, ApparatusError};
 use crate::format::targets::Target;
@@ -135,6 +136,8 @@ pub enum ExerciseError {
         muscle: String,
         source: EquilibriumError,
     },
+    #[error("exercise '{exercise}': {reason}")]
+    Static { exercise: String, reason: String },
     #[error("exercise '{exercise}': the model has no protocol '{protocol}'")]
     NoProtocol { exercise: String, protocol: String },
 }
@@ -161,6 +164,7 @@ impl ExerciseError {
             ExerciseError::Posture { exercise, .. }
             | ExerciseError::Apparatus { exercise, .. }
             | ExerciseError::Geometry { exercise, .. }
+            | ExerciseError::Static { exercise, .. }
             | ExerciseError::Equilibrium { exercise, .. }
             | ExerciseError::NoProtocol { exercise, .. } => exercise,
         }

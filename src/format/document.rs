@@ -495,13 +495,39 @@ impl Effort {
     }
 }
 
-/// `<Protocol name effort>`: how one kind of maximal isometric exercise is performed.
+/// How an exercise's maximal force is found (docs/method.md §5 and §8).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// The thesis's: the apparatus force of the constrained accelerations, each muscle fully
+    /// on or off by the sign of its gain.
+    #[default]
+    Thesis,
+    /// Static equilibrium at rest: the largest apparatus force the muscles can hold, the thorax
+    /// only pushing, the stabilised joints held.
+    Static,
+}
+
+impl Method {
+    pub const NAMES: [&'static str; 2] = ["thesis", "static"];
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Thesis => "thesis",
+            Method::Static => "static",
+        }
+    }
+}
+
+/// `<Protocol name effort method>`: how one kind of maximal isometric exercise is performed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Protocol {
     /// Referred to by the `protocol` column of a targets file.
     pub name: Spanned<String>,
     pub effort: Spanned<Effort>,
+    /// How the maximal force is found (default `thesis`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<Spanned<Method>>,
     /// `<Apparatus>`: where the apparatus holds the arm.
     pub apparatus: Apparatus,
     /// `<HumeralAxis>`: the required direction of the humerus.
@@ -511,6 +537,9 @@ pub struct Protocol {
     /// `<Fixed>`: coordinates held during the exercise.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub fixed: Vec<Fixed>,
+    /// `<Stabilised>`: joints held by structures the model leaves out (the static method).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stabilised: Vec<Stabilised>,
     /// `<Elevation>`: the elevation angle measure.
     pub elevation: AngleMeasure,
     /// `<Protraction>`: the protraction angle measure.
@@ -578,6 +607,19 @@ pub struct Fixed {
     /// rad, inside the coordinate's range.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub value: Option<Spanned<f64>>,
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub at: At,
+}
+
+/// `<Stabilised joint>`: a joint the static method holds by reactions instead of balancing it:
+/// it stands for the rotator cuff and deltoid, which the model leaves out and which span the
+/// joint from the scapula. The thesis method ignores it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Stabilised {
+    /// A joint between the ground and the apparatus body.
+    pub joint: Spanned<String>,
     #[serde(skip)]
     #[schemars(skip)]
     pub at: At,

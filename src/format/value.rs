@@ -4,7 +4,7 @@
 //! literals such as `1e400` (which `str::parse` turns into infinity) are rejected, and a vector
 //! with a bad token is an error, never a shorter vector.
 
-use super::document::{AngleReference, CurveSet, Effort, TendonModel, WrapSense};
+use super::document::{AngleReference, CurveSet, Effort, Method, TendonModel, WrapSense};
 
 /// A value type that can be read from the text of an attribute or element.
 /// Why a text is not a value, and the byte range of the offending token in the text if known.
@@ -206,6 +206,8 @@ keyword_value!(WrapSense, "`right` or `left`",
     ["right" => WrapSense::Right, "left" => WrapSense::Left]);
 keyword_value!(Effort, "`proximal` or `distal`",
     ["proximal" => Effort::Proximal, "distal" => Effort::Distal]);
+keyword_value!(Method, "`thesis` or `static`",
+    ["thesis" => Method::Thesis, "static" => Method::Static]);
 keyword_value!(AngleReference, "`default` or `absolute`",
     ["default" => AngleReference::Default, "absolute" => AngleReference::Absolute]);
 

@@ -85,7 +85,14 @@ impl<const N: usize> ToText for [f64; N] {
 macro_rules! keyword_text {
     ($($ty:ty),+) => { $(impl ToText for $ty { fn to_text(&self) -> String { self.name().to_string() } })+ };
 }
-keyword_text!(CurveSet, TendonModel, WrapSense, Effort, AngleReference);
+keyword_text!(
+    CurveSet,
+    TendonModel,
+    WrapSense,
+    Effort,
+    Method,
+    AngleReference
+);
 
 /// A start tag being built: attributes in order, then closed as empty or with children.
 struct Tag {
@@ -363,7 +370,8 @@ fn write_protocol(o: &mut Out, p: &Protocol) {
     o.open(
         Tag::new("Protocol")
             .attr("name", &p.name)
-            .attr("effort", &p.effort),
+            .attr("effort", &p.effort)
+            .opt("method", &p.method),
     );
     o.empty(
         Tag::new("Apparatus")
@@ -389,6 +397,9 @@ fn write_protocol(o: &mut Out, p: &Protocol) {
                 .attr("coordinate", &f.coordinate)
                 .opt("value", &f.value),
         );
+    }
+    for s in &p.stabilised {
+        o.empty(Tag::new("Stabilised").attr("joint", &s.joint));
     }
     for (name, m) in [("Elevation", &p.elevation), ("Protraction", &p.protraction)] {
         o.empty(

@@ -1023,6 +1023,28 @@ impl Compiler {
                     }
                     fixed.push((ci, value));
                 }
+                let mut stabilised = Vec::new();
+                for s in &p.stabilised {
+                    let w = format!("{what}: <Stabilised>");
+                    let Some(ji) = self.resolve("joint", Table::Joints, &s.joint, &w) else { continue };
+                    // The joint must move the apparatus: on the chain from the ground to its body.
+                    let mut on_chain = false;
+                    let mut body = apparatus_body;
+                    // At most one step per joint, whatever loops a broken file has.
+                    for _ in 0..joints.len() {
+                        let Some(b) = body else { break };
+                        let Some(j) = joints.iter().position(|j| j.as_ref().is_some_and(|j| j.child == b)) else { break };
+                        on_chain |= j == ji;
+                        body = joints[j].as_ref().map(|j| j.parent);
+                    }
+                    if apparatus_body.is_some() && !on_chain {
+                        self.d.error(s.joint.span, format!("{w}: joint '{}' does not move the apparatus body '{}'; a stabilised joint must lie between the ground and the apparatus", s.joint.value, p.apparatus.body.value));
+                    }
+                    if stabilised.contains(&ji) {
+                        self.d.warning(s.joint.span, format!("{w}: joint '{}' is stabilised already", s.joint.value));
+                    }
+                    stabilised.push(ji);
+                }
                 let elevation = self.angle_measure(&p.elevation, &format!("{what}: <Elevation>"));
                 let protraction = self.angle_measure(&p.protraction, &format!("{what}: <Protraction>"));
                 Some(Protocol {
@@ -1036,6 +1058,8 @@ impl Compiler {
                     epicondyle_reference: reference?,
                     internal_rotation: a.internal_rotation.as_ref().map_or(0.0, |r| r.value),
                     fixed,
+                    method: p.method.as_ref().map_or_else(Default::default, |m| m.value),
+                    stabilised,
                     elevation: elevation?,
                     protraction: protraction?,
                 })

@@ -314,6 +314,10 @@ pub struct Protocol {
     pub internal_rotation: f64,
     /// Coordinates held, with their values.
     pub fixed: Vec<(CoordinateIndex, f64)>,
+    /// How the maximal force is found.
+    pub method: crate::format::document::Method,
+    /// Joints the static method holds by reactions, between the ground and the apparatus body.
+    pub stabilised: Vec<JointIndex>,
     pub elevation: AngleMeasure,
     pub protraction: AngleMeasure,
 }

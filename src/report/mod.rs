@@ -7,3 +7,4 @@ pub mod fit;
 pub mod html;
 pub mod provenance;
 pub mod simulation;
+pub mod statics;

@@ -188,15 +188,25 @@ pub fn to_csv(model: &Model, s: &Simulation) -> String {
 /// The maximal-force postures as a pose file for `inspect --poses`: `pose` (the exercise) and
 /// one column per coordinate, rad.
 pub fn to_poses_csv(model: &Model, s: &Simulation) -> String {
+    poses_csv(
+        model,
+        s.exercises
+            .iter()
+            .map(|e| (e.exercise.as_str(), e.coordinates.as_slice())),
+    )
+}
+
+/// A pose file (`inspect --poses`) of labelled postures.
+pub fn poses_csv<'a>(model: &Model, poses: impl Iterator<Item = (&'a str, &'a [f64])>) -> String {
     let mut out = String::from("pose");
     for c in &model.coordinates {
         out.push(',');
         out.push_str(&c.name);
     }
     out.push('\n');
-    for e in &s.exercises {
-        out.push_str(&e.exercise);
-        for &v in &e.coordinates {
+    for (label, q) in poses {
+        out.push_str(label);
+        for &v in q {
             out.push(',');
             out.push_str(&format_number(v));
         }

@@ -12,12 +12,13 @@ impl Reader<'_> {
             el,
             &what,
             &Shape {
-                attributes: &["name", "effort"],
+                attributes: &["name", "effort", "method"],
                 children: &[
                     "Apparatus",
                     "HumeralAxis",
                     "AxialRotation",
                     "Fixed",
+                    "Stabilised",
                     "Elevation",
                     "Protraction",
                 ],
@@ -26,6 +27,7 @@ impl Reader<'_> {
         );
         let name = self.req_attr::<String>(el, "name", &what, "");
         let effort = self.req_attr::<Effort>(el, "effort", &what, "");
+        let method = self.attr::<Method>(el, "method", &what, "");
         let apparatus = self
             .req_single(el, "Apparatus", &what, "where the apparatus holds the arm")
             .map(|c| self.apparatus(c, &what));
@@ -44,6 +46,10 @@ impl Reader<'_> {
             .children_named("Fixed")
             .map(|c| self.fixed(c, &what))
             .collect();
+        let stabilised = el
+            .children_named("Stabilised")
+            .map(|c| self.stabilised(c, &what))
+            .collect();
         let elevation = self
             .req_single(el, "Elevation", &what, "the elevation angle measure")
             .and_then(|c| self.angle_measure(c, &what));
@@ -53,10 +59,12 @@ impl Reader<'_> {
         Some(Protocol {
             name: name?,
             effort: effort.or_poison(),
+            method,
             apparatus: apparatus?,
             humeral_axis: humeral_axis?,
             axial_rotation: axial_rotation?,
             fixed,
+            stabilised,
             elevation: elevation?,
             protraction: protraction?,
             at: At(el.span),
@@ -148,6 +156,25 @@ impl Reader<'_> {
         Fixed {
             coordinate: coordinate.or_poison(),
             value,
+            at: At(c.span),
+        }
+    }
+
+    /// `<Stabilised joint>`: a joint the static method holds by reactions.
+    fn stabilised(&mut self, c: &Element, owner: &str) -> Stabilised {
+        let w = format!("{owner}: <Stabilised>");
+        self.check_shape(
+            c,
+            &w,
+            &Shape {
+                attributes: &["joint"],
+                children: &[],
+            },
+            false,
+        );
+        let joint = self.req_attr::<String>(c, "joint", &w, "");
+        Stabilised {
+            joint: joint.or_poison(),
             at: At(c.span),
         }
     }

@@ -1,0 +1,273 @@
+//! The static method (docs/method.md §8): at each posture of an exercise's family, at rest, the
+//! largest apparatus force the muscles can hold in equilibrium, with the thorax pushing the
+//! scapula (never pulling) and the stabilised joints held by reactions. The exercise's posture is
+//! the family point where that force is largest; there the unique least-effort muscle pattern is
+//! reported with its activations, contact forces and the stabilised joints' reaction moments.
+//!
+//! Nothing here depends on the bodies' inertia: the girdle is at rest.
+
+pub mod equilibrium;
+pub mod programme;
+
+use super::posture::Posture;
+use super::{ExerciseError, Family, GeometryError, Simulator};
+use crate::kinematics::Frames;
+use crate::model::{CoordinateIndex, JointIndex};
+use crate::muscle::Unit;
+use crate::numeric::brent;
+use crate::path::MusclePaths;
+use equilibrium::Equilibrium;
+use programme::{Bounds, Largest, Pattern, ProgrammeError};
+
+/// How closely (rad along the family) the maximum is refined.
+const REFINE_TOLERANCE: f64 = 1e-7;
+/// Bisections of an activation that reproduces a muscle force (2⁻⁶⁰ of [0, 1]).
+const ACTIVATION_BISECTIONS: usize = 60;
+
+/// One posture's static programme: its equilibrium, the muscles' force ranges and the largest
+/// force.
+#[derive(Clone, Debug)]
+pub struct StaticPosture {
+    pub q: Vec<f64>,
+    pub equilibrium: Equilibrium,
+    pub bounds: Bounds,
+    pub largest: Largest,
+}
+
+/// The static maximum of one exercise.
+#[derive(Clone, Debug)]
+pub struct StaticResult {
+    pub exercise: String,
+    pub protocol: String,
+    pub target: crate::format::targets::Target,
+    /// F*, N, in the protocol's effort direction.
+    pub force: f64,
+    /// The posture, per coordinate, rad.
+    pub coordinates: Vec<f64>,
+    pub posture: StaticPosture,
+    /// The least-effort pattern reaching F*.
+    pub pattern: Pattern,
+    /// Per muscle, the activation whose equilibrium force is the pattern's force.
+    pub activations: Vec<f64>,
+    /// Per stabilised coordinate, the reaction the unmodelled joint structures supply, N·m.
+    pub reactions: Vec<(CoordinateIndex, f64)>,
+}
+
+impl Simulator<'_> {
+    /// The static programme at posture `q` of `protocol` with the joints `stabilised` held; a
+    /// posture with an end inside its obstacle has none (as for the thesis method).
+    pub fn static_posture(
+        &self,
+        protocol: usize,
+        stabilised: &[JointIndex],
+        q: &[f64],
+    ) -> Result<StaticPosture, StaticError> {
+        let m = self.model;
+        let mut frames = Frames::new(m);
+        frames.update(m, q);
+        let mut paths = MusclePaths::new(m);
+        paths.update(m, &frames, true);
+        if let Some(i) = paths.flags.iter().position(|f| f.inside_obstacle) {
+            return Err(StaticError::Geometry(GeometryError::InsideObstacle(
+                m.muscles[i].name.clone(),
+            )));
+        }
+        let equilibrium =
+            Equilibrium::new(self, &frames, &paths, &m.protocols[protocol], stabilised)
+                .ok_or(StaticError::NoAxis)?;
+        let mut bounds = Bounds {
+            passive: Vec::with_capacity(m.muscles.len()),
+            active: Vec::with_capacity(m.muscles.len()),
+        };
+        for (muscle, &length) in m.muscles.iter().zip(&paths.lengths) {
+            let unit = Unit::of(muscle);
+            let at = |a: f64| {
+                unit.equilibrium(length, a)
+                    .map(|s| s.force)
+                    .map_err(|source| StaticError::Equilibrium {
+                        muscle: muscle.name.clone(),
+                        source,
+                    })
+            };
+            // The force rises with activation; rounding may not.
+            let passive = at(0.0)?;
+            bounds.passive.push(passive);
+            bounds.active.push(at(1.0)?.max(passive));
+        }
+        let largest = programme::largest(&equilibrium, &bounds).map_err(StaticError::Programme)?;
+        Ok(StaticPosture {
+            q: q.to_vec(),
+            equilibrium,
+            bounds,
+            largest,
+        })
+    }
+
+    /// The static maximum along `family` with the joints `stabilised` held.
+    pub fn static_maximum(
+        &self,
+        family: &Family,
+        stabilised: &[JointIndex],
+    ) -> Result<StaticResult, ExerciseError> {
+        let m = self.model;
+        let target = &family.target;
+        let exercise = target.exercise.as_str();
+        let protocol = family.protocol;
+        let posture = self.posture(target, protocol, Some(family.coordinate))?;
+        let at = |q: &[f64]| self.static_posture(protocol, stabilised, q).ok();
+        let scanned: Vec<Option<StaticPosture>> =
+            family.trace.points.iter().map(|p| at(&p.q)).collect();
+        let force = |k: usize| scanned[k].as_ref().map(|s| s.largest.force);
+        let Some(best) = (0..scanned.len()).filter(|&k| force(k).is_some()).fold(
+            None,
+            |best: Option<usize>, k| match best {
+                Some(b) if force(b) >= force(k) => Some(b),
+                _ => Some(k),
+            },
+        ) else {
+            return Err(ExerciseError::Static {
+                exercise: exercise.into(),
+                reason: self.why_infeasible(protocol, stabilised, &family.trace.points[0].q),
+            });
+        };
+        let refined = self.refine(family, &posture, best, &at);
+        let chosen = match refined {
+            Some(s) if s.largest.force > scanned[best].as_ref().unwrap().largest.force => s,
+            _ => scanned[best].clone().unwrap(),
+        };
+        let floor = chosen.largest.force * (1.0 - programme::FORCE_SHARE);
+        let pattern =
+            programme::least_effort(&chosen.equilibrium, &chosen.bounds, floor).map_err(|e| {
+                ExerciseError::Static {
+                    exercise: exercise.into(),
+                    reason: e.to_string(),
+                }
+            })?;
+        let activations = m
+            .muscles
+            .iter()
+            .zip(&chosen.equilibrium.lengths)
+            .zip(&pattern.muscle_forces)
+            .map(|((muscle, &length), &f)| activation_for(&Unit::of(muscle), length, f))
+            .collect();
+        let eq = &chosen.equilibrium;
+        let reactions = eq
+            .stabilised
+            .iter()
+            .map(|&c| {
+                let tau = eq.residual(
+                    c,
+                    &pattern.muscle_forces,
+                    &pattern.contact_forces,
+                    pattern.force,
+                );
+                (c, -tau)
+            })
+            .collect();
+        Ok(StaticResult {
+            exercise: exercise.into(),
+            protocol: m.protocols[protocol].name.clone(),
+            target: target.clone(),
+            force: chosen.largest.force,
+            coordinates: chosen.q.clone(),
+            posture: chosen,
+            pattern,
+            activations,
+            reactions,
+        })
+    }
+
+    /// The best posture between the traced neighbours of point `k`, by Brent's method on the
+    /// largest force at exact postures.
+    fn refine(
+        &self,
+        family: &Family,
+        posture: &Posture,
+        k: usize,
+        at: &dyn Fn(&[f64]) -> Option<StaticPosture>,
+    ) -> Option<StaticPosture> {
+        let trace = &family.trace;
+        let point = &trace.points[k];
+        let free = posture.free();
+        let reach = |j: Option<usize>| {
+            j.filter(|&j| j < trace.points.len()).map_or(0.0, |j| {
+                free.iter()
+                    .enumerate()
+                    .map(|(i, &c)| point.tangent[i] * (trace.points[j].q[c] - point.q[c]))
+                    .sum::<f64>()
+            })
+        };
+        let (a, b) = (reach(k.checked_sub(1)), reach(Some(k + 1)));
+        let (lo, hi) = (a.min(b), a.max(b));
+        if hi <= lo {
+            return None;
+        }
+        let (_, _, best) = brent::maximize(
+            |sigma| {
+                let q = posture.along(point, sigma)?;
+                let s = at(&q)?;
+                Some((s.largest.force, s))
+            },
+            lo,
+            hi,
+            REFINE_TOLERANCE,
+        )?;
+        Some(best)
+    }
+
+    /// Why no posture of the family holds, in words: the programme's reason at `q` (a posture
+    /// of the family), naming the motions the muscles would have to balance.
+    fn why_infeasible(&self, protocol: usize, stabilised: &[JointIndex], q: &[f64]) -> String {
+        let m = self.model;
+        let (fixed, held) = equilibrium::held(m, &m.protocols[protocol], stabilised);
+        let motions: Vec<&str> = (0..m.coordinates.len())
+            .filter(|c| !fixed.contains(c) && !held.contains(c))
+            .map(|c| m.coordinates[c].name.as_str())
+            .collect();
+        match self.static_posture(protocol, stabilised, q) {
+            Err(StaticError::Programme(ProgrammeError::Infeasible)) | Ok(_) => format!(
+                "at no posture of the family can the muscles, within their force ranges and with the thorax only pushing, balance the motions {}",
+                motions.join(", ")
+            ),
+            Err(e) => format!("no posture of the family has a static equilibrium: {e}"),
+        }
+    }
+}
+
+/// The activation in [0, 1] whose equilibrium force at `length` is `force` (bisection: the force
+/// rises monotonically with activation).
+pub fn activation_for(unit: &Unit, length: f64, force: f64) -> f64 {
+    let f = |a: f64| unit.equilibrium(length, a).map_or(f64::NAN, |s| s.force);
+    let (mut lo, mut hi) = (0.0, 1.0);
+    if force <= f(0.0) {
+        return 0.0;
+    }
+    if force >= f(1.0) {
+        return 1.0;
+    }
+    for _ in 0..ACTIVATION_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < force {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Why a posture has no static programme.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StaticError {
+    #[error(transparent)]
+    Geometry(GeometryError),
+    #[error("the humeral axis is undefined (the apparatus point is at the joint centre)")]
+    NoAxis,
+    #[error("muscle '{muscle}': {source}")]
+    Equilibrium {
+        muscle: String,
+        source: crate::muscle::EquilibriumError,
+    },
+    #[error(transparent)]
+    Programme(ProgrammeError),
+}

@@ -1,0 +1,69 @@
+//! A set of target exercises by the static method (docs/method.md §8): each one's maximal
+//! static force along its family, with the least-effort pattern there. `report::statics` turns it
+//! into tables and JSON.
+
+use crate::exercise::Simulator;
+use crate::exercise::statics::StaticResult;
+use crate::format::targets::Target;
+use crate::model::{CoordinateIndex, Model};
+use crate::simulation::SimulationError;
+
+#[derive(Clone, Debug)]
+pub struct StaticSimulation {
+    pub model: String,
+    pub exercises: Vec<StaticResult>,
+    /// The scapula's coordinates (those of the joint whose child holds the contact points) and
+    /// their values at rest.
+    pub scapula: Vec<(CoordinateIndex, f64)>,
+}
+
+impl StaticSimulation {
+    /// Simulates every target (in the file's order), each protocol's stabilised joints held.
+    pub fn run(
+        model: &Model,
+        targets: &[Target],
+        gravity: bool,
+    ) -> Result<StaticSimulation, SimulationError> {
+        let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
+        let exercises = targets
+            .iter()
+            .map(|t| {
+                let family = sim.family(t)?;
+                let stabilised = &model.protocols[family.protocol].stabilised;
+                sim.static_maximum(&family, stabilised)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let body = model
+            .constraints
+            .iter()
+            .flat_map(|c| c.points.iter())
+            .map(|p| p.body)
+            .next();
+        let scapula = model
+            .joints
+            .iter()
+            .find(|j| Some(j.child) == body)
+            .map(|j| {
+                j.rotations
+                    .iter()
+                    .map(|r| (r.coordinate, sim.solver.default_pose[r.coordinate]))
+                    .collect()
+            })
+            .unwrap_or_default();
+        Ok(StaticSimulation {
+            model: model.name.clone(),
+            exercises,
+            scapula,
+        })
+    }
+
+    /// Σ |error %|.
+    pub fn total_abs_error_pct(&self) -> f64 {
+        self.exercises.iter().map(|e| error_pct(e).abs()).sum()
+    }
+}
+
+/// (force − target)/target·100, signed.
+pub fn error_pct(e: &StaticResult) -> f64 {
+    (e.force - e.target.force) / e.target.force * 100.0
+}

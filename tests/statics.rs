@@ -1,0 +1,187 @@
+//! The static method (docs/method.md §8) on the default model with the glenohumeral joint
+//! stabilised: equilibrium, a thorax that only pushes, activations that reproduce the forces,
+//! and no dependence on inertia.
+
+mod common;
+
+use common::{garner_shim_targets, model_file};
+use model_tool::exercise::Simulator;
+use model_tool::exercise::statics::StaticResult;
+use model_tool::model::Model;
+use model_tool::muscle::Unit;
+
+fn stabilised(m: &Model) -> Vec<usize> {
+    vec![
+        m.joints
+            .iter()
+            .position(|j| j.name == "glenohumeral")
+            .unwrap(),
+    ]
+}
+
+fn run(m: &Model) -> Vec<StaticResult> {
+    let sim = Simulator::new(m, false).unwrap();
+    garner_shim_targets(m)
+        .iter()
+        .map(|t| {
+            let family = sim.family(t).unwrap();
+            sim.static_maximum(&family, &stabilised(m)).unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn each_static_maximum_is_in_equilibrium_with_a_pushing_thorax() {
+    let m = model_file("models/shoulder_girdle.xml");
+    let results = run(&m);
+    let mut worst = (0.0f64, 0.0f64, 0.0f64);
+    for r in &results {
+        let eq = &r.posture.equilibrium;
+        let p = &r.pattern;
+        // Recomputed from the columns: every free coordinate balances.
+        for &q in &eq.free {
+            let residual = eq.residual(q, &p.muscle_forces, &p.contact_forces, p.force);
+            worst.0 = worst.0.max(residual.abs());
+            assert!(
+                residual.abs() <= 1e-9,
+                "{}: {} N·m on coordinate {q}",
+                r.exercise,
+                residual
+            );
+        }
+        for &n in &p.contact_forces {
+            assert!(n >= -1e-9, "{}: the thorax pulls with {n} N", r.exercise);
+        }
+        assert!(
+            r.force > 0.0 && p.force >= r.force * (1.0 - 2e-9) && p.force <= r.force * (1.0 + 1e-9)
+        );
+        // Each activation's equilibrium force is the pattern's force, to 1e-9 of the muscle's
+        // maximal isometric force (the scale of the equilibrium's own precision: a pattern
+        // force of 0.12 N just above the passive one is met to 1.6e-9 N).
+        for (i, muscle) in m.muscles.iter().enumerate() {
+            let a = r.activations[i];
+            assert!((0.0..=1.0).contains(&a));
+            let f = Unit::of(muscle)
+                .equilibrium(eq.lengths[i], a)
+                .unwrap()
+                .force;
+            let want = p.muscle_forces[i];
+            let rel = (f - want).abs() / Unit::of(muscle).max_isometric_force;
+            worst.1 = worst.1.max(rel);
+            assert!(
+                rel <= 1e-9,
+                "{} {}: a = {a} gives {f} N, the pattern {want} N",
+                r.exercise,
+                muscle.name
+            );
+        }
+        worst.2 = worst
+            .2
+            .max(-p.contact_forces.iter().cloned().fold(0.0, f64::min));
+    }
+    eprintln!(
+        "worst residual {:.1e} N·m, activation {:.1e} relative",
+        worst.0, worst.1
+    );
+    for r in &results {
+        let names: Vec<String> = r
+            .activations
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| **a > 0.05)
+            .map(|(i, a)| format!("{} {a:.2}", m.muscles[i].name))
+            .collect();
+        eprintln!(
+            "{} {:.1} N contacts {:?} reactions {:?}: {}",
+            r.exercise,
+            r.force,
+            r.pattern.contact_forces,
+            r.reactions,
+            names.join(", ")
+        );
+    }
+}
+
+#[test]
+fn static_forces_do_not_depend_on_inertia() {
+    let m = model_file("models/shoulder_girdle.xml");
+    let mut heavy = m.clone();
+    for b in &mut heavy.bodies {
+        b.inertia *= 10.0;
+    }
+    for (a, b) in run(&m).iter().zip(run(&heavy).iter()) {
+        let rel = (a.force - b.force).abs() / a.force;
+        assert!(
+            rel <= 1e-9,
+            "{}: {} against {} N",
+            a.exercise,
+            a.force,
+            b.force
+        );
+    }
+}
+
+/// The default model's static tables with its initial parameters, through the binary
+/// (`simulate --method static`): forces, least-effort activations, contact forces, the
+/// glenohumeral reactions and the scapula's rotations against rest.
+#[test]
+fn the_static_tables_of_the_default_model() {
+    let out = common::tool(&[
+        "simulate",
+        "models/shoulder_girdle.xml",
+        "models/targets/garner_shim_male.csv",
+        "--method",
+        "static",
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    common::with_snapshots("", || {
+        insta::assert_snapshot!("simulate_default_static", common::stdout(&out));
+    });
+}
+
+/// The thesis method stays the default and ignores `<Stabilised>`: the default model's
+/// protocols name the glenohumeral joint, and `simulate` without `--method` gives the thesis's
+/// tables (their snapshot is unchanged).
+#[test]
+fn a_run_takes_one_method() {
+    let m = model_file("models/shoulder_girdle.xml");
+    assert!(
+        m.protocols
+            .iter()
+            .all(|p| p.method == model_tool::format::document::Method::Thesis
+                && p.stabilised == stabilised(&m))
+    );
+    // A model whose protocols disagree needs --method.
+    let text = std::fs::read_to_string(common::root("models/shoulder_girdle.xml"))
+        .unwrap()
+        .replacen(
+            r#"<Protocol name="elevation" effort="proximal">"#,
+            r#"<Protocol name="elevation" effort="proximal" method="static">"#,
+            1,
+        );
+    let dir = common::test_dir("methods");
+    let file = dir.join("mixed.xml");
+    std::fs::write(&file, text).unwrap();
+    let file = file.to_str().unwrap();
+    let out = common::tool(&["simulate", file, "models/targets/garner_shim_male.csv"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        common::stderr(&out).contains("the targets' protocols use different methods ('elevation' static, 'depression' thesis); choose one for the run with --method"),
+        "{}",
+        common::stderr(&out)
+    );
+    let out = common::tool(&[
+        "simulate",
+        file,
+        "models/targets/garner_shim_male.csv",
+        "--method",
+        "static",
+        "--format",
+        "json",
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let json: serde_json::Value = serde_json::from_str(&common::stdout(&out)).unwrap();
+    assert_eq!(json["method"], "static");
+    assert_eq!(json["provenance"]["options"]["method"], "static");
+    assert_eq!(json["exercises"].as_array().unwrap().len(), 12);
+}
