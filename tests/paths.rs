@@ -526,7 +526,7 @@ fn rule_switch(
 /// (docs/paths.md, Double cylinder and Stub); the count may not grow.
 #[test]
 fn every_coordinate_of_every_model_sweeps_continuously() {
-    let (mut steps, mut switches) = (0usize, 0usize);
+    let (mut steps, mut switches, mut largest_fold) = (0usize, 0usize, 0.0f64);
     let mut folds: std::collections::BTreeMap<String, usize> = Default::default();
     for (file, m) in swept_models() {
         let mut poses: Vec<Vec<f64>> = vec![m.coordinates.iter().map(|c| c.default).collect()];
@@ -576,6 +576,7 @@ fn every_coordinate_of_every_model_sweeps_continuously() {
                             *folds
                                 .entry(format!("{file} {}", m.muscles[i].name))
                                 .or_default() += 1;
+                            largest_fold = largest_fold.max((now.0[i] - prev.0[i]).abs());
                         } else {
                             panic!(
                                 "{file}, {} over {} from pose {pose}: {} → {} m between {a} and {b}",
@@ -589,7 +590,10 @@ fn every_coordinate_of_every_model_sweeps_continuously() {
         }
     }
     let total: usize = folds.values().sum();
-    println!("{steps} steps, {switches} contact-rule switches, branch folds {total}: {folds:?}");
+    println!(
+        "{steps} steps, {switches} contact-rule switches, branch folds {total} (largest {:.1} mm): {folds:?}",
+        largest_fold * 1e3
+    );
     assert!(switches > 0, "the sweeps should meet the half-turn switch");
     assert!(total <= FOLDS, "{total} branch folds (documented: {FOLDS})");
 }

@@ -42,11 +42,7 @@ impl Apparatus {
         let n = model.coordinates.len();
         let mut rows: Vec<Vec<f64>> = solver.residuals_and_jacobian(model, frames).1;
         // Held coordinates: the protocol's and the locked ones.
-        let mut held: Vec<usize> = protocol.fixed.iter().map(|(c, _)| *c).collect();
-        held.extend((0..n).filter(|&c| model.coordinates[c].locked));
-        held.sort_unstable();
-        held.dedup();
-        for c in held {
+        for c in model.held_coordinates(protocol) {
             let mut r = vec![0.0; n];
             r[c] = 1.0;
             rows.push(r);

@@ -153,6 +153,16 @@ pub enum GeometryError {
     InsideObstacle(String),
 }
 
+impl GeometryError {
+    /// Err naming the first muscle with an end inside its obstacle at `paths`' posture.
+    pub fn inside(model: &Model, paths: &MusclePaths) -> Result<(), GeometryError> {
+        match paths.flags.iter().position(|f| f.inside_obstacle) {
+            Some(i) => Err(GeometryError::InsideObstacle(model.muscles[i].name.clone())),
+            None => Ok(()),
+        }
+    }
+}
+
 /// Bisection steps for the nearest reachable target angles: to 2⁻¹⁰ of the way from rest (about
 /// 1e-3 rad for a target 1 rad from rest), enough for a message.
 const NEAREST_BISECTIONS: usize = 10;
@@ -197,6 +207,16 @@ impl<'a> Simulator<'a> {
         })
     }
 
+    /// The bodies' frames and the muscle paths with their moment arms at posture `q`.
+    fn paths_at(&self, q: &[f64]) -> (Frames, MusclePaths) {
+        let m = self.model;
+        let mut frames = Frames::new(m);
+        frames.update(m, q);
+        let mut paths = MusclePaths::new(m);
+        paths.update(m, &frames, true);
+        (frames, paths)
+    }
+
     /// The bodies' frames, the muscle paths with their moment arms, and the protocol's factored
     /// KKT system at posture `q`.
     fn mechanics_at(
@@ -205,10 +225,7 @@ impl<'a> Simulator<'a> {
         q: &[f64],
     ) -> Result<(Frames, MusclePaths, Apparatus), ApparatusError> {
         let m = self.model;
-        let mut frames = Frames::new(m);
-        frames.update(m, q);
-        let mut paths = MusclePaths::new(m);
-        paths.update(m, &frames, true);
+        let (frames, paths) = self.paths_at(q);
         let app = Apparatus::new(
             m,
             &self.solver,
@@ -225,9 +242,7 @@ impl<'a> Simulator<'a> {
     pub fn geometry_at(&self, protocol: usize, q: &[f64]) -> Result<Geometry, GeometryError> {
         let m = self.model;
         let (frames, paths, app) = self.mechanics_at(protocol, q)?;
-        if let Some(i) = paths.flags.iter().position(|f| f.inside_obstacle) {
-            return Err(GeometryError::InsideObstacle(m.muscles[i].name.clone()));
-        }
+        GeometryError::inside(m, &paths)?;
         Ok(Geometry {
             gains: (0..m.muscles.len())
                 .map(|i| app.gain(paths.moment_arms_of(i)))

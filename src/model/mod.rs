@@ -339,6 +339,15 @@ impl Model {
         self.protocols.iter().position(|p| p.name == name)
     }
 
+    /// The coordinates `protocol` holds: its fixed ones and the locked ones, sorted.
+    pub fn held_coordinates(&self, protocol: &Protocol) -> Vec<CoordinateIndex> {
+        let mut held: Vec<CoordinateIndex> = protocol.fixed.iter().map(|(c, _)| *c).collect();
+        held.extend((0..self.coordinates.len()).filter(|&c| self.coordinates[c].locked));
+        held.sort_unstable();
+        held.dedup();
+        held
+    }
+
     /// `validate`'s summary: "4 bodies, 3 joints, 9 coordinates, 1 constraint, 19 muscles, 4 protocols".
     pub fn summary(&self) -> String {
         fn n(count: usize, one: &str, many: &str) -> String {

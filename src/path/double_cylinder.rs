@@ -10,7 +10,7 @@
 //! (block-coordinate descent on the length). Every evaluation starts from the same guesses, so
 //! the result depends on the pose only.
 
-use super::shrink::{End, Radius, Shape};
+use super::shrink::{Radius, Shape};
 use super::{PathFlags, Placement, Walk, cylinder, samples};
 use crate::kinematics::Frames;
 use crate::model::{BodyIndex, CylinderObstacle};
@@ -119,15 +119,15 @@ impl Candidate {
 }
 
 /// The path touching both: alternate U from P to the meeting point on V, then V from the point
-/// leaving U to S, starting from `meet_v`.
+/// leaving U to S, starting from `meet_v` and `lu`, U's leg from P to it.
 fn both(
     u: &Side,
     v: &Side,
     p: &Vector3<f64>,
     s: &Vector3<f64>,
     mut meet_v: Vector3<f64>,
+    mut lu: Leg,
 ) -> Candidate {
-    let mut lu = u.leg(p, &meet_v);
     let mut lv = v.leg(&lu.exit, s);
     for _ in 0..MAX_ITERATIONS {
         let next = lv.entry;
@@ -181,9 +181,10 @@ fn choose(u: &Side, v: &Side, p: &Vector3<f64>, s: &Vector3<f64>) -> (Candidate,
             keep(&mut allowed, c);
         }
     }
-    let mut twice = both(u, v, p, s, *s);
+    // From S, U's leg is the one over P → S already built.
+    let mut twice = both(u, v, p, s, *s, over_u);
     if (twice.lu.wrap.is_none() || twice.lv.wrap.is_none()) && over_v.wrap.is_some() {
-        twice = both(u, v, p, s, over_v.entry);
+        twice = both(u, v, p, s, over_v.entry, u.leg(p, &over_v.entry));
     }
     if let (Some(_), Some(_)) = (twice.lu.wrap, twice.lv.wrap) {
         keep(&mut ordered, twice);
@@ -230,13 +231,7 @@ pub fn walk(
     let (ou, ov) = (su.o, sv.o);
     for (side, l) in [(&su, &lu), (&sv, &lv)] {
         let Some(w) = &l.wrap else { continue };
-        if let Some((end, g)) = side.r.pull(w.d_length_d_radius()) {
-            let (body, x) = match end {
-                End::Origin => (pb, p),
-                End::Insertion => (sb, s),
-            };
-            walk.pull(body, side.o.body, x, &side.o.dir_to_ground(&g));
-        }
+        walk.pull(&side.r, w.d_length_d_radius(), &side.o, (pb, p), (sb, s));
     }
     // Walk it: P → (U) → the connecting segment → (V) → S.
     let mut at = (pb, *p);

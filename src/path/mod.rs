@@ -114,18 +114,27 @@ impl<'a> Walk<'a> {
         self.point(b);
     }
 
-    /// The part of the length's gradient `g` at end point `x` that comes through an obstacle's
-    /// radius (`shrink`): ρ is measured from the obstacle, so the obstacle's body takes it
-    /// with the opposite sign.
+    /// The part of the length's gradient that comes through an obstacle's `radius` when an end
+    /// set it (`shrink`): ∂L/∂r·∇ρ at that end, of `origin` or `insertion` (body, point). ρ is
+    /// measured from the obstacle at `o`, so the obstacle's body takes it with the opposite sign.
     pub fn pull(
         &mut self,
-        end_body: BodyIndex,
-        obstacle_body: BodyIndex,
-        x: &Vector3<f64>,
-        g: &Vector3<f64>,
+        radius: &Radius,
+        d_length_d_radius: f64,
+        o: &Placement,
+        origin: (BodyIndex, &Vector3<f64>),
+        insertion: (BodyIndex, &Vector3<f64>),
     ) {
-        self.force(end_body, x, &-g);
-        self.force(obstacle_body, x, g);
+        let Some((end, g)) = radius.pull(d_length_d_radius) else {
+            return;
+        };
+        let (body, x) = match end {
+            End::Origin => origin,
+            End::Insertion => insertion,
+        };
+        let g = o.dir_to_ground(&g);
+        self.force(body, x, &-g);
+        self.force(o.body, x, &g);
     }
 
     /// Length travelled on a surface (no force: the surface's share is at the contact points).
@@ -305,13 +314,13 @@ fn wrap_segment(
         return flags;
     };
     let (q, t, e_p, e_s, length) = w.contact();
-    if let Some((end, g)) = radius.pull(w.d_length_d_radius(&lp, &ls, r)) {
-        let (body, x) = match end {
-            End::Origin => (pb, p),
-            End::Insertion => (sb, s),
-        };
-        walk.pull(body, o.body, x, &o.dir_to_ground(&g));
-    }
+    walk.pull(
+        &radius,
+        w.d_length_d_radius(&lp, &ls, r),
+        &o,
+        (pb, p),
+        (sb, s),
+    );
     let (q, t) = (o.to_ground(&q), o.to_ground(&t));
     walk.segment(pb, p, o.body, &q, &o.dir_to_ground(&e_p));
     let points: Vec<Vector3<f64>> = if walk.wants_points() {

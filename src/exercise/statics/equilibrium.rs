@@ -48,10 +48,7 @@ pub fn held(
     protocol: &Protocol,
     stabilised: &[JointIndex],
 ) -> (Vec<CoordinateIndex>, Vec<CoordinateIndex>) {
-    let mut fixed: Vec<CoordinateIndex> = protocol.fixed.iter().map(|(c, _)| *c).collect();
-    fixed.extend((0..model.coordinates.len()).filter(|&c| model.coordinates[c].locked));
-    fixed.sort_unstable();
-    fixed.dedup();
+    let fixed = model.held_coordinates(protocol);
     let mut stabilised: Vec<CoordinateIndex> = stabilised
         .iter()
         .flat_map(|&j| model.joints[j].rotations.iter().map(|r| r.coordinate))

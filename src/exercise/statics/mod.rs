@@ -11,11 +11,9 @@ pub mod programme;
 
 use super::posture::Posture;
 use super::{ExerciseError, Family, GeometryError, Simulator};
-use crate::kinematics::Frames;
 use crate::model::{CoordinateIndex, JointIndex};
 use crate::muscle::Unit;
 use crate::numeric::brent;
-use crate::path::MusclePaths;
 use equilibrium::Equilibrium;
 use programme::{Bounds, Largest, Pattern, ProgrammeError};
 
@@ -63,15 +61,8 @@ impl Simulator<'_> {
         q: &[f64],
     ) -> Result<StaticPosture, StaticError> {
         let m = self.model;
-        let mut frames = Frames::new(m);
-        frames.update(m, q);
-        let mut paths = MusclePaths::new(m);
-        paths.update(m, &frames, true);
-        if let Some(i) = paths.flags.iter().position(|f| f.inside_obstacle) {
-            return Err(StaticError::Geometry(GeometryError::InsideObstacle(
-                m.muscles[i].name.clone(),
-            )));
-        }
+        let (frames, paths) = self.paths_at(q);
+        GeometryError::inside(m, &paths).map_err(StaticError::Geometry)?;
         let equilibrium =
             Equilibrium::new(self, &frames, &paths, &m.protocols[protocol], stabilised)
                 .ok_or(StaticError::NoAxis)?;
