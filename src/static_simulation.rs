@@ -65,5 +65,5 @@ impl StaticSimulation {
 
 /// (force − target)/target·100, signed.
 pub fn error_pct(e: &StaticResult) -> f64 {
-    (e.force - e.target.force) / e.target.force * 100.0
+    (e.force() - e.target.force) / e.target.force * 100.0
 }

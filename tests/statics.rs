@@ -45,15 +45,17 @@ fn each_static_maximum_is_in_equilibrium_with_a_pushing_thorax() {
             assert!(
                 residual.abs() <= 1e-9,
                 "{}: {} N·m on coordinate {q}",
-                r.exercise,
+                r.exercise(),
                 residual
             );
         }
         for &n in &p.contact_forces {
-            assert!(n >= -1e-9, "{}: the thorax pulls with {n} N", r.exercise);
+            assert!(n >= -1e-9, "{}: the thorax pulls with {n} N", r.exercise());
         }
         assert!(
-            r.force > 0.0 && p.force >= r.force * (1.0 - 2e-9) && p.force <= r.force * (1.0 + 1e-9)
+            r.force() > 0.0
+                && p.force >= r.force() * (1.0 - 2e-9)
+                && p.force <= r.force() * (1.0 + 1e-9)
         );
         // Each activation's equilibrium force is the pattern's force, to 1e-9 of the muscle's
         // maximal isometric force (the scale of the equilibrium's own precision: a pattern
@@ -71,7 +73,7 @@ fn each_static_maximum_is_in_equilibrium_with_a_pushing_thorax() {
             assert!(
                 rel <= 1e-9,
                 "{} {}: a = {a} gives {f} N, the pattern {want} N",
-                r.exercise,
+                r.exercise(),
                 muscle.name
             );
         }
@@ -93,8 +95,8 @@ fn each_static_maximum_is_in_equilibrium_with_a_pushing_thorax() {
             .collect();
         eprintln!(
             "{} {:.1} N contacts {:?} reactions {:?}: {}",
-            r.exercise,
-            r.force,
+            r.exercise(),
+            r.force(),
             r.pattern.contact_forces,
             r.reactions,
             names.join(", ")
@@ -110,13 +112,13 @@ fn static_forces_do_not_depend_on_inertia() {
         b.inertia *= 10.0;
     }
     for (a, b) in run(&m).iter().zip(run(&heavy).iter()) {
-        let rel = (a.force - b.force).abs() / a.force;
+        let rel = (a.force() - b.force()).abs() / a.force();
         assert!(
             rel <= 1e-9,
             "{}: {} against {} N",
-            a.exercise,
-            a.force,
-            b.force
+            a.exercise(),
+            a.force(),
+            b.force()
         );
     }
 }

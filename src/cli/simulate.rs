@@ -13,23 +13,18 @@ pub enum Format {
     Poses,
 }
 
+/// `--method`: the format's methods, as a command-line value.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Method {
     Thesis,
     Static,
 }
 
-impl Method {
-    pub fn of(m: model_tool::format::document::Method) -> Self {
+impl From<Method> for model_tool::format::document::Method {
+    fn from(m: Method) -> Self {
         match m {
-            model_tool::format::document::Method::Thesis => Method::Thesis,
-            model_tool::format::document::Method::Static => Method::Static,
-        }
-    }
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Thesis => "thesis",
-            Method::Static => "static",
+            Method::Thesis => Self::Thesis,
+            Method::Static => Self::Static,
         }
     }
 }
@@ -40,21 +35,20 @@ pub fn method_of(
     model: &model_tool::model::Model,
     targets: &[model_tool::format::targets::Target],
     chosen: Option<Method>,
-) -> Result<Method, String> {
+) -> Result<model_tool::format::document::Method, String> {
     if let Some(m) = chosen {
-        return Ok(m);
+        return Ok(m.into());
     }
-    let mut methods: Vec<(Method, &str)> = Vec::new();
+    let mut methods: Vec<(model_tool::format::document::Method, &str)> = Vec::new();
     for t in targets {
-        if let Some(p) = model.protocols.iter().find(|p| p.name == t.protocol) {
-            let m = Method::of(p.method);
-            if !methods.iter().any(|(x, _)| *x == m) {
-                methods.push((m, &p.name));
-            }
+        if let Some(p) = model.protocols.iter().find(|p| p.name == t.protocol)
+            && !methods.iter().any(|(m, _)| *m == p.method)
+        {
+            methods.push((p.method, &p.name));
         }
     }
     match methods.as_slice() {
-        [] => Ok(Method::Thesis),
+        [] => Ok(Default::default()),
         [(m, _)] => Ok(*m),
         many => Err(format!(
             "the targets' protocols use different methods ({}); choose one for the run with --method",
@@ -154,7 +148,7 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    if method == Method::Static {
+    if method == model_tool::format::document::Method::Static {
         return run_static(args, outputs, &model, &targets);
     }
     let simulation = match Simulation::run(&model, &targets.targets, args.gravity) {
@@ -167,13 +161,8 @@ pub fn run(args: Args) -> ExitCode {
     let text = match args.format {
         Format::Table => to_tables(&model, &simulation),
         Format::Json => {
-            let options = serde_json::json!({ "gravity": args.gravity, "method": "thesis" });
-            match super::provenance(options, &[&args.model, &args.targets]) {
-                Ok(p) => {
-                    let mut json = to_json_value(&model, &simulation);
-                    p.add_to(&mut json);
-                    pretty(&json)
-                }
+            match json_with_provenance(to_json_value(&model, &simulation), &args, "thesis") {
+                Ok(text) => text,
                 Err(code) => return code,
             }
         }
@@ -201,13 +190,9 @@ fn run_static(
     let text = match args.format {
         Format::Table => statics::to_tables(model, &simulation),
         Format::Json => {
-            let options = serde_json::json!({ "gravity": args.gravity, "method": "static" });
-            match super::provenance(options, &[&args.model, &args.targets]) {
-                Ok(p) => {
-                    let mut json = statics::to_json_value(model, &simulation);
-                    p.add_to(&mut json);
-                    pretty(&json)
-                }
+            match json_with_provenance(statics::to_json_value(model, &simulation), &args, "static")
+            {
+                Ok(text) => text,
                 Err(code) => return code,
             }
         }
@@ -215,4 +200,16 @@ fn run_static(
         Format::Poses => statics::to_poses_csv(model, &simulation),
     };
     super::emit(outputs, args.output.as_deref(), &text)
+}
+
+/// `json` with the run's provenance (its options: gravity and `method`), pretty-printed.
+fn json_with_provenance(
+    mut json: serde_json::Value,
+    args: &Args,
+    method: &str,
+) -> Result<String, ExitCode> {
+    let options = serde_json::json!({ "gravity": args.gravity, "method": method });
+    let p = super::provenance(options, &[&args.model, &args.targets])?;
+    p.add_to(&mut json);
+    Ok(pretty(&json))
 }

@@ -47,6 +47,24 @@ pub struct Trace {
     pub ends: [End; 2],
 }
 
+impl Trace {
+    /// How far along point `k`'s tangent (over the `free` coordinates) its previous and its next
+    /// point lie, (a, b), 0 where there is none: either sign, as the tangent may point back
+    /// along the trace. The stretch [min, max] of the two is the point's share of the family.
+    pub fn reach(&self, k: usize, free: &[CoordinateIndex]) -> (f64, f64) {
+        let point = &self.points[k];
+        let along = |j: Option<usize>| {
+            j.filter(|&j| j < self.points.len()).map_or(0.0, |j| {
+                free.iter()
+                    .enumerate()
+                    .map(|(i, &c)| point.tangent[i] * (self.points[j].q[c] - point.q[c]))
+                    .sum::<f64>()
+            })
+        };
+        (along(k.checked_sub(1)), along(Some(k + 1)))
+    }
+}
+
 /// The unit tangent of the family where the equations' Jacobian is `j`, turned to go along
 /// `towards`: the solution of [J; towardsᵀ]·t = [0; 1].
 pub fn tangent(j: &DMatrix<f64>, towards: &DVector<f64>) -> Option<DVector<f64>> {

@@ -273,18 +273,8 @@ impl Simulator<'_> {
             if !(lower(k.checked_sub(1), f) && lower(Some(k + 1), f)) {
                 continue;
             }
-            // Between the neighbours, measured along this point's tangent: toward the
-            // previous and the next point (either sign: the tangent may point back along the
-            // trace), and the same stretch in order.
-            let reach = |j: Option<usize>| {
-                j.filter(|&j| j <= last).map_or(0.0, |j| {
-                    free.iter()
-                        .enumerate()
-                        .map(|(i, &c)| point.tangent[i] * (trace.points[j].q[c] - point.q[c]))
-                        .sum::<f64>()
-                })
-            };
-            let (a, b) = (reach(k.checked_sub(1)), reach(Some(k + 1)));
+            // Between the neighbours, measured along this point's tangent.
+            let (a, b) = trace.reach(k, &free);
             let stretch = (a.min(b), a.max(b));
             let exact = |sigma: f64| {
                 let q = posture.along(point, sigma)?;

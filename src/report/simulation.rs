@@ -215,19 +215,22 @@ pub fn poses_csv<'a>(model: &Model, poses: impl Iterator<Item = (&'a str, &'a [f
     out
 }
 
+/// A table's header: `first` in `width` characters, then one column of 9 per exercise.
+pub fn column_header(o: &mut String, exercises: &[&str], first: &str, width: usize) {
+    let _ = write!(o, "{first:<width$}");
+    for n in exercises {
+        let _ = write!(o, " {n:>9}");
+    }
+    o.push('\n');
+}
+
 /// The thesis-format tables of a simulation: Table 2 (activations), Table 3 (joint angles),
 /// Table 4 (angles achieved), Table 5 (forces and errors), Appendix A (forces per muscle),
 /// Appendix C (fibre lengths).
 pub fn to_tables(model: &Model, s: &Simulation) -> String {
     let mut o = String::new();
     let names: Vec<&str> = s.exercises.iter().map(|e| e.exercise.as_str()).collect();
-    let header = |o: &mut String, first: &str, width: usize| {
-        let _ = write!(o, "{first:<width$}");
-        for n in &names {
-            let _ = write!(o, " {n:>9}");
-        }
-        o.push('\n');
-    };
+    let header = |o: &mut String, first: &str, width: usize| column_header(o, &names, first, width);
     let _ = writeln!(o, "Model '{}': {} exercises\n", s.model, s.exercises.len());
     let _ = writeln!(
         o,

@@ -3,6 +3,7 @@
 //! stabilised joints' reaction moments and the scapula's rotations at the maximum against rest;
 //! as tables and as JSON.
 
+use super::simulation::column_header;
 use crate::format::write::format_number;
 use crate::model::Model;
 use crate::simulation::contact_points;
@@ -73,17 +74,17 @@ pub fn to_json_value(model: &Model, s: &StaticSimulation) -> serde_json::Value {
             .exercises
             .iter()
             .map(|e| JsonExercise {
-                name: &e.exercise,
-                protocol: &e.protocol,
+                name: e.exercise(),
+                protocol: &e.target.protocol,
                 target_force_n: e.target.force,
-                force_n: e.force,
+                force_n: e.force(),
                 error_pct: error_pct(e),
-                coordinates: by_name(model, e.coordinates.iter().copied().enumerate()),
+                coordinates: by_name(model, e.coordinates().iter().copied().enumerate()),
                 scapula_from_rest_rad: by_name(
                     model,
                     s.scapula
                         .iter()
-                        .map(|&(c, rest)| (c, e.coordinates[c] - rest)),
+                        .map(|&(c, rest)| (c, e.coordinates()[c] - rest)),
                 ),
                 contact_forces: points
                     .iter()
@@ -117,14 +118,8 @@ pub fn to_json_value(model: &Model, s: &StaticSimulation) -> serde_json::Value {
 /// The static simulation's tables.
 pub fn to_tables(model: &Model, s: &StaticSimulation) -> String {
     let mut o = String::new();
-    let names: Vec<&str> = s.exercises.iter().map(|e| e.exercise.as_str()).collect();
-    let header = |o: &mut String, first: &str, width: usize| {
-        let _ = write!(o, "{first:<width$}");
-        for n in &names {
-            let _ = write!(o, " {n:>9}");
-        }
-        o.push('\n');
-    };
+    let names: Vec<&str> = s.exercises.iter().map(|e| e.exercise()).collect();
+    let header = |o: &mut String, first: &str, width: usize| column_header(o, &names, first, width);
     let row = |o: &mut String,
                first: &str,
                width: usize,
@@ -152,9 +147,9 @@ pub fn to_tables(model: &Model, s: &StaticSimulation) -> String {
         let _ = writeln!(
             o,
             "{:<10} {:>9.1} {:>9.1} {:>9.1}",
-            e.exercise,
+            e.exercise(),
             e.target.force,
-            e.force,
+            e.force(),
             error_pct(e)
         );
     }
@@ -225,7 +220,7 @@ pub fn to_tables(model: &Model, s: &StaticSimulation) -> String {
             &mut o,
             &model.coordinates[c].name,
             22,
-            &mut s.exercises.iter().map(|e| e.coordinates[c] - rest),
+            &mut s.exercises.iter().map(|e| e.coordinates()[c] - rest),
             3,
         );
     }
@@ -247,9 +242,9 @@ pub fn to_csv(model: &Model, s: &StaticSimulation) -> String {
     let mut out = header.join(",");
     out.push('\n');
     for e in &s.exercises {
-        let mut row = vec![e.exercise.clone(), e.protocol.clone()];
-        row.extend([e.target.force, e.force, error_pct(e)].map(format_number));
-        row.extend(e.coordinates.iter().map(|&v| format_number(v)));
+        let mut row = vec![e.target.exercise.clone(), e.target.protocol.clone()];
+        row.extend([e.target.force, e.force(), error_pct(e)].map(format_number));
+        row.extend(e.coordinates().iter().map(|&v| format_number(v)));
         out.push_str(&row.join(","));
         out.push('\n');
     }
@@ -260,8 +255,6 @@ pub fn to_csv(model: &Model, s: &StaticSimulation) -> String {
 pub fn to_poses_csv(model: &Model, s: &StaticSimulation) -> String {
     super::simulation::poses_csv(
         model,
-        s.exercises
-            .iter()
-            .map(|e| (e.exercise.as_str(), e.coordinates.as_slice())),
+        s.exercises.iter().map(|e| (e.exercise(), e.coordinates())),
     )
 }

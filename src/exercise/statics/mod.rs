@@ -32,16 +32,26 @@ pub struct StaticPosture {
     pub largest: Largest,
 }
 
+impl StaticResult {
+    pub fn exercise(&self) -> &str {
+        &self.target.exercise
+    }
+    /// F*, N, in the protocol's effort direction.
+    pub fn force(&self) -> f64 {
+        self.posture.largest.force
+    }
+    /// The posture, per coordinate, rad.
+    pub fn coordinates(&self) -> &[f64] {
+        &self.posture.q
+    }
+}
+
 /// The static maximum of one exercise.
 #[derive(Clone, Debug)]
 pub struct StaticResult {
-    pub exercise: String,
-    pub protocol: String,
+    /// The exercise, its protocol and its measured force.
     pub target: crate::format::targets::Target,
-    /// F*, N, in the protocol's effort direction.
-    pub force: f64,
-    /// The posture, per coordinate, rad.
-    pub coordinates: Vec<f64>,
+    /// The maximal-force posture and its programme.
     pub posture: StaticPosture,
     /// The least-effort pattern reaching F*.
     pub pattern: Pattern,
@@ -156,11 +166,7 @@ impl Simulator<'_> {
             })
             .collect();
         Ok(StaticResult {
-            exercise: exercise.into(),
-            protocol: m.protocols[protocol].name.clone(),
             target: target.clone(),
-            force: chosen.largest.force,
-            coordinates: chosen.q.clone(),
             posture: chosen,
             pattern,
             activations,
@@ -177,18 +183,8 @@ impl Simulator<'_> {
         k: usize,
         at: &dyn Fn(&[f64]) -> Option<StaticPosture>,
     ) -> Option<StaticPosture> {
-        let trace = &family.trace;
-        let point = &trace.points[k];
-        let free = posture.free();
-        let reach = |j: Option<usize>| {
-            j.filter(|&j| j < trace.points.len()).map_or(0.0, |j| {
-                free.iter()
-                    .enumerate()
-                    .map(|(i, &c)| point.tangent[i] * (trace.points[j].q[c] - point.q[c]))
-                    .sum::<f64>()
-            })
-        };
-        let (a, b) = (reach(k.checked_sub(1)), reach(Some(k + 1)));
+        let point = &family.trace.points[k];
+        let (a, b) = family.trace.reach(k, &posture.free());
         let (lo, hi) = (a.min(b), a.max(b));
         if hi <= lo {
             return None;
