@@ -252,3 +252,71 @@ fn the_fit_residuals_jacobian_equals_central_differences() {
     assert!(penalty <= 2e-2, "penalty rows: {penalty:.2e}");
     assert!(mean <= 2e-2, "mean rows: {mean:.2e}");
 }
+
+/// The static method's fit residuals (src/fit/static_objective.rs): their Jacobian at the
+/// default model's parameters, all 12 exercises fitted, against central differences of the
+/// residuals re-solved at every traced point, per kind of row. A variable whose step moves an
+/// exercise's best traced point, or wakes or silences a penalty row, is not comparable (the
+/// maximum over points has a kink there) and is counted apart.
+#[test]
+fn the_static_fit_residuals_jacobian_equals_central_differences() {
+    use model_tool::fit::objective::{set, values, variables};
+    use model_tool::fit::{static_objective, statics};
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let families = statics::families(&m, &targets(&m), false).unwrap();
+    let vars = variables(&m);
+    let fitted = vec![true; families.len()];
+    let mut work = m.clone();
+    let mut evaluate = |x: &[f64]| {
+        set(&mut work, &vars, x);
+        let peaks = statics::peaks(&work, &families).unwrap();
+        let points: Vec<usize> = peaks.iter().map(|p| p.point).collect();
+        let (r, j) = static_objective::residuals(&work, &peaks, &fitted, &vars);
+        (r, j, points)
+    };
+    let x0 = values(&m, &vars);
+    let (r0, j0, points0) = evaluate(&x0);
+    let n = families.len();
+    let means = r0.len() - 2 * m.muscles.len();
+    let mut sums = [(0.0, 0.0); 3];
+    let (mut compared, mut kinked) = (0, 0);
+    for c in 0..vars.len() {
+        let h: f64 = std::env::var("H").map_or(1e-5, |v| v.parse().unwrap());
+        let moved = |delta: f64| {
+            let mut x = x0.clone();
+            x[c] += delta;
+            x
+        };
+        let (plus, _, points_plus) = evaluate(&moved(h));
+        let (minus, _, points_minus) = evaluate(&moved(-h));
+        if plus.len() != r0.len()
+            || minus.len() != r0.len()
+            || points_plus != points0
+            || points_minus != points0
+        {
+            kinked += 1;
+            continue;
+        }
+        compared += 1;
+        for row in 0..r0.len() {
+            let fd = (plus[row] - minus[row]) / (2.0 * h);
+            let e = (fd - j0[(row, c)]).powi(2);
+            let kind = if row < n {
+                0
+            } else if row < means {
+                1
+            } else {
+                2
+            };
+            sums[kind] = (sums[kind].0 + e, sums[kind].1 + fd * fd);
+        }
+    }
+    let [force, penalty, mean] = sums.map(|(e, f)| if f > 0.0 { (e / f).sqrt() } else { 0.0 });
+    eprintln!(
+        "static: relative Jacobian error over {compared} variables ({kinked} at a kink): force rows {force:.2e}, penalty rows {penalty:.2e}, mean rows {mean:.2e}"
+    );
+    assert!(compared >= 30, "{compared}");
+    assert!(force <= 1e-4, "force rows: {force:.2e}");
+    assert!(penalty <= 1e-3, "penalty rows: {penalty:.2e}");
+    assert!(mean <= 1e-3, "mean rows: {mean:.2e}");
+}

@@ -187,3 +187,129 @@ fn a_run_takes_one_method() {
     assert_eq!(json["provenance"]["options"]["method"], "static");
     assert_eq!(json["exercises"].as_array().unwrap().len(), 12);
 }
+
+/// The largest force's envelope derivative at each exercise's static maximum of the default
+/// model (the posture held), against one-sided differences of the re-solved programme in every
+/// Lom and Lst. The refined maximum sits where the programme's optimal vertex changes along the
+/// family, so many parameters meet a kink there: where both one-sided differences agree the
+/// derivative must equal them; where they differ it must lie between them (a subgradient: F* is
+/// concave in the force bounds). The least-effort pattern's derivative is checked where the fit
+/// uses it, at traced points (tests/gradient.rs).
+#[test]
+fn static_derivatives_equal_differences_of_the_programmes() {
+    use model_tool::exercise::statics::sensitivity;
+    let m = model_file("models/shoulder_girdle.xml");
+    let results = run(&m);
+    let stabilised = stabilised(&m);
+    let h = 1e-5;
+    let (mut smooth, mut kinks) = (0, 0);
+    for r in &results {
+        let protocol = m.protocol_index(&r.target.protocol).unwrap();
+        let solve = |model: &Model| {
+            let sim = Simulator::new(model, false).unwrap();
+            sim.static_posture(protocol, &stabilised, r.coordinates())
+                .unwrap()
+                .largest
+                .force
+        };
+        let s = &r.posture;
+        let bounds = sensitivity::bound_derivatives(&m, &s.equilibrium);
+        let dlargest = sensitivity::largest_derivatives(&s.largest, &bounds);
+        let scale = dlargest.iter().fold(1.0_f64, |a, d| a.max(d.abs()));
+        for (p, &d) in dlargest.iter().enumerate() {
+            let moved = |step: f64| {
+                let mut model = m.clone();
+                let muscle = &mut model.muscles[p / 2];
+                if p % 2 == 0 {
+                    muscle.optimal_fiber_length.value += step;
+                } else {
+                    muscle.tendon_slack_length.value += step;
+                }
+                solve(&model)
+            };
+            // One-sided differences, Richardson-extrapolated (2·D(h/2) − D(h)) so that the
+            // curvature within one vertex's region does not count.
+            let centre = r.force();
+            let one_sided = |sign: f64| {
+                let d = |step: f64| sign * (moved(sign * step) - centre) / step;
+                2.0 * d(0.5 * h) - d(h)
+            };
+            let (forward, backward) = (one_sided(1.0), one_sided(-1.0));
+            // The differences' own noise: F* is solved to about 2e-9 of itself, and the
+            // extrapolated differences weigh it by 5/h.
+            let tol = 1e-5 * scale + 1e-8 * centre / h;
+
+            let name = format!("{} {} p{p}", r.exercise(), m.muscles[p / 2].name);
+            if (forward - backward).abs() <= tol {
+                smooth += 1;
+                if std::env::var("DEBUG_DERIV").is_ok() {
+                    continue;
+                }
+                assert!(
+                    (d - 0.5 * (forward + backward)).abs() <= tol,
+                    "{name}: dF*/dp {d} against {forward} / {backward}"
+                );
+            } else {
+                kinks += 1;
+                let (lo, hi) = (forward.min(backward), forward.max(backward));
+                assert!(
+                    d >= lo - tol && d <= hi + tol,
+                    "{name}: dF*/dp {d} outside the one-sided {forward} / {backward}"
+                );
+            }
+        }
+    }
+    eprintln!("{smooth} smooth, {kinks} at a kink");
+    assert!(
+        smooth + kinks == 12 * 38 && smooth >= 300,
+        "{smooth} smooth"
+    );
+}
+
+/// `fit --method static` through the binary, a short search: it lowers Σ|error|, writes only
+/// Lom and Lst back, and its JSON says which method it used.
+#[test]
+fn a_static_fit_lowers_the_error_and_changes_only_the_muscle_parameters() {
+    let dir = common::test_dir("static_fit");
+    let out_model = dir.join("fitted.xml");
+    let out = common::tool(&[
+        "fit",
+        "models/shoulder_girdle.xml",
+        "models/targets/garner_shim_male.csv",
+        "--method",
+        "static",
+        "--restarts",
+        "0",
+        "--max-iterations",
+        "2",
+        "--allow-unconverged",
+        "--format",
+        "json",
+        "-o",
+        out_model.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let json: serde_json::Value = serde_json::from_str(&common::stdout(&out)).unwrap();
+    assert_eq!(json["method"], "static");
+    assert_eq!(json["provenance"]["options"]["method"], "static");
+    let (initial, fitted) = (
+        json["initial_total_abs_error_pct"].as_f64().unwrap(),
+        json["total_abs_error_pct"].as_f64().unwrap(),
+    );
+    assert!(fitted < initial - 50.0, "Σ|error| {initial} → {fitted} %");
+    // Line by line, only the muscles' optimal fibre and tendon slack lengths differ.
+    let before = std::fs::read_to_string(common::root("models/shoulder_girdle.xml")).unwrap();
+    let after = std::fs::read_to_string(&out_model).unwrap();
+    assert_eq!(before.lines().count(), after.lines().count());
+    let mut changed = 0;
+    for (a, b) in before.lines().zip(after.lines()) {
+        if a != b {
+            assert!(
+                a.contains("<optimal_fiber_length") || a.contains("<tendon_slack_length"),
+                "{a} → {b}"
+            );
+            changed += 1;
+        }
+    }
+    assert!(changed >= 19, "{changed} lines changed");
+}

@@ -69,6 +69,10 @@ pub struct Args {
     /// models (index.html with SVG figures) into this directory (created if missing).
     #[arg(long)]
     report: Option<PathBuf>,
+    /// The exercise method (docs/method.md §6, §8) for this run, overriding the protocols'
+    /// `method` attribute (which must then be one for all the targets).
+    #[arg(long, value_enum)]
+    method: Option<super::simulate::Method>,
 }
 
 /// The reference lengths file, its problems printed.
@@ -108,7 +112,7 @@ pub fn run(args: Args) -> ExitCode {
     if args.in_place {
         outputs = outputs.replacing(&args.model);
     }
-    let mut outputs = match super::checked(outputs, &[&out], args.report.as_deref().as_slice()) {
+    let outputs = match super::checked(outputs, &[&out], args.report.as_deref().as_slice()) {
         Ok(o) => o,
         Err(code) => return code,
     };
@@ -160,6 +164,20 @@ pub fn run(args: Args) -> ExitCode {
         ..Options::default()
     };
     options.solver.max_iterations = args.max_iterations;
+    let method = match super::simulate::method_of(&model, targets, args.method) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("{}: error: {e}", args.targets.display());
+            return ExitCode::from(1);
+        }
+    };
+    let is_static = method == model_tool::format::document::Method::Static;
+    if is_static && (args.rescale.is_some() || args.report.is_some()) {
+        eprintln!(
+            "error: --rescale and --report are not available with the static method yet; run `fit` without them, then `simulate --method static` on the fitted model"
+        );
+        return ExitCode::from(EXIT_USAGE);
+    }
     let bar = progress_bar(options.restarts + 1);
     let mut report_progress = |p: Progress| {
         if let Some(bar) = &bar {
@@ -172,6 +190,50 @@ pub fn run(args: Args) -> ExitCode {
             ));
         }
     };
+    if is_static {
+        let result = model_tool::fit::fit_static(
+            &model,
+            targets,
+            &fitted,
+            args.gravity,
+            &options,
+            &mut report_progress,
+        );
+        if let Some(bar) = &bar {
+            bar.finish_and_clear();
+        }
+        let fit = match result {
+            Ok(f) => f,
+            Err(e) => {
+                read.report(&args.model, &e);
+                return ExitCode::from(1);
+            }
+        };
+        let options = method_options(&fit, targets, args.gravity, "static");
+        let provenance = match super::provenance(options, &inputs) {
+            Ok(p) => p,
+            Err(code) => return code,
+        };
+        let report = match args.format {
+            Format::Table => model_tool::report::static_fit::to_tables(&model, &fit),
+            Format::Json => {
+                let mut json = model_tool::report::static_fit::to_json_value(&model, &fit);
+                provenance.add_to(&mut json);
+                pretty(&json)
+            }
+        };
+        let error = fit.fitted.total_abs_error_pct();
+        return finish(
+            &args,
+            &out,
+            outputs,
+            &source.text,
+            &fit,
+            error,
+            report,
+            |_| Ok(()),
+        );
+    }
     let result = model_tool::fit::fit(
         &model,
         targets,
@@ -190,7 +252,8 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    let provenance = match super::provenance(method_options(&fit, targets, args.gravity), &inputs) {
+    let options = method_options(&fit, targets, args.gravity, "thesis");
+    let provenance = match super::provenance(options, &inputs) {
         Ok(p) => p,
         Err(code) => return code,
     };
@@ -202,14 +265,54 @@ pub fn run(args: Args) -> ExitCode {
         Format::Table => tables,
         Format::Json => json,
     };
+    let error = fit.fitted.total_abs_error_pct();
+    let stage_report = |outputs: &mut Outputs| {
+        let Some(dir) = &args.report else {
+            return Ok(());
+        };
+        let files = fit_files(&model, &fit, Some(&provenance)).map_err(|e| {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        })?;
+        outputs.stage_directory(dir, &files).map_err(|e| {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_USAGE)
+        })
+    };
+    finish(
+        &args,
+        &out,
+        outputs,
+        &source.text,
+        &fit,
+        error,
+        report,
+        stage_report,
+    )
+}
+
+/// The end of every fit: an unconverged one says so (and without --allow-unconverged prints
+/// its best point and writes nothing); the fitted model is staged, then what `stage_more`
+/// stages, all committed together, and the report printed.
+#[allow(clippy::too_many_arguments)]
+fn finish<S>(
+    args: &Args,
+    out: &Path,
+    mut outputs: Outputs,
+    text: &str,
+    fit: &model_tool::fit::Fit<S>,
+    error: f64,
+    report: String,
+    stage_more: impl FnOnce(&mut Outputs) -> Result<(), ExitCode>,
+) -> ExitCode {
     if !fit.outcome.converged {
-        eprintln!("{}", unconverged(&fit, args.allow_unconverged));
+        eprintln!("{}", unconverged(fit, error, args.allow_unconverged));
         if !args.allow_unconverged {
             print!("{report}");
             return ExitCode::from(EXIT_UNCONVERGED);
         }
     }
-    let text = match write_back(&source.text, &fit) {
+    let text = match write_back(text, fit) {
         Ok(t) => t,
         Err(e) => {
             eprintln!(
@@ -219,22 +322,12 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    if let Err(e) = outputs.stage_file(&out, text.as_bytes()) {
+    if let Err(e) = outputs.stage_file(out, text.as_bytes()) {
         eprintln!("error: {e}");
         return ExitCode::from(EXIT_USAGE);
     }
-    if let Some(dir) = &args.report {
-        let files = match fit_files(&model, &fit, Some(&provenance)) {
-            Ok(f) => f,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(1);
-            }
-        };
-        if let Err(e) = outputs.stage_directory(dir, &files) {
-            eprintln!("error: {e}");
-            return ExitCode::from(EXIT_USAGE);
-        }
+    if let Err(code) = stage_more(&mut outputs) {
+        return code;
     }
     let code = super::commit(outputs, true);
     if code == ExitCode::SUCCESS {
@@ -244,14 +337,16 @@ pub fn run(args: Args) -> ExitCode {
 }
 
 /// The fit's method options in effect, for its provenance.
-fn method_options(
-    fit: &model_tool::fit::Fit,
+fn method_options<S>(
+    fit: &model_tool::fit::Fit<S>,
     targets: &[model_tool::format::targets::Target],
     gravity: bool,
+    method: &str,
 ) -> serde_json::Value {
     let o = &fit.options;
     serde_json::json!({
         "gravity": gravity,
+        "method": method,
         "fitted_exercises": fit.fitted_exercises.iter().map(|&i| targets[i].exercise.clone()).collect::<Vec<_>>(),
         "params": o.parameters.iter().map(|p| p.symbol()).collect::<Vec<_>>(),
         "restarts": o.restarts,
@@ -271,7 +366,7 @@ fn method_options(
 pub const EXIT_UNCONVERGED: u8 = 3;
 
 /// What an unconverged fit did, phase by phase, and what to try.
-fn unconverged(fit: &model_tool::fit::Fit, written: bool) -> String {
+fn unconverged<S>(fit: &model_tool::fit::Fit<S>, error: f64, written: bool) -> String {
     let p = fit.phases();
     let polish = if p.polish_runs == 0 {
         "no polish".to_string()
@@ -287,7 +382,7 @@ fn unconverged(fit: &model_tool::fit::Fit, written: bool) -> String {
         p.first_run_iterations,
         p.restarts,
         p.restart_iterations,
-        fit.fitted.total_abs_error_pct(),
+        error,
         if written {
             " and written (--allow-unconverged)"
         } else {

@@ -13,6 +13,8 @@
 pub mod objective;
 pub mod rescale;
 pub mod selection;
+pub mod static_objective;
+pub mod statics;
 mod write_back;
 
 pub use write_back::write_back;
@@ -24,6 +26,8 @@ use crate::model::MuscleParameter;
 use crate::numeric::bounded_lm::{Outcome, Settings, minimize};
 use crate::numeric::random::XorShift;
 use crate::simulation::{Simulation, SimulationError};
+use crate::static_simulation::StaticSimulation;
+use nalgebra::{DMatrix, DVector};
 use objective::{Variable, residuals, set, values, variables};
 use rescale::{Rescaling, Start, ratios, start_values};
 
@@ -93,17 +97,18 @@ pub struct Phases {
     pub polish_budget: usize,
 }
 
-/// A finished fit: the model with the fitted values, and the simulations before and after.
+/// A finished fit: the model with the fitted values, and the simulations before and after (by
+/// the thesis method, `Simulation`, or the static one, `StaticSimulation`).
 #[derive(Clone, Debug)]
-pub struct Fit {
+pub struct Fit<S = Simulation> {
     pub model: Model,
     pub variables: Vec<Variable>,
     /// Indices of the fitted exercises among the simulation's.
     pub fitted_exercises: Vec<usize>,
-    pub initial: Simulation,
+    pub initial: S,
     /// The rescaled start, when the fit took one.
     pub rescaling: Option<Rescaling>,
-    pub fitted: Simulation,
+    pub fitted: S,
     /// The best run's outcome.
     pub outcome: Outcome,
     /// Every run's outcome, in order.
@@ -111,7 +116,7 @@ pub struct Fit {
     pub options: Options,
 }
 
-impl Fit {
+impl<S> Fit<S> {
     /// The iterations of each phase.
     pub fn phases(&self) -> Phases {
         let restarts = self.options.restarts.min(self.runs.len().saturating_sub(1));
@@ -151,7 +156,6 @@ pub fn fit(
         .into_iter()
         .filter(|v| options.parameters.contains(&v.kind))
         .collect();
-    let (lo, hi): (Vec<f64>, Vec<f64>) = vars.iter().map(|v| (v.min, v.max)).unzip();
     // The posture families do not depend on the muscle parameters: traced once, each
     // evaluation re-finds the maxima along them. Every target is simulated in the objective
     // (its penalties watch them all); only the fitted ones have force residuals.
@@ -174,16 +178,13 @@ pub fn fit(
         }
     };
     let first = values(&work, &vars);
-    let runs_total = 1 + options.restarts;
-    let mut best: Option<Outcome> = None;
-    let mut runs: Vec<Outcome> = Vec::with_capacity(runs_total + 1);
-    let mut random = XorShift::new(options.seed);
     // The first evaluation that failed: when no evaluation succeeds, the fit fails with it.
     let mut first_error: Option<SimulationError> = None;
-    let mut best_error = f64::INFINITY;
-    let mut solve = |start: &[f64], solver: Settings, run: usize, best_cost: f64| {
-        let mut run_best = f64::INFINITY;
-        minimize(start, &lo, &hi, solver, |x| {
+    let (outcome, runs) = search(
+        &first,
+        &vars,
+        options,
+        &mut |x| {
             set(&mut work, &vars, x);
             let exercises = match evaluate(&work, &families, &ranges, gravity) {
                 Ok(e) => e,
@@ -193,12 +194,60 @@ pub fn fit(
                 }
             };
             let (r, j) = residuals(&work, &exercises, &in_fit, &vars);
+            let error = fitted
+                .iter()
+                .map(|&i| crate::simulation::error_pct(&exercises[i]).abs())
+                .sum();
+            Some((r, j, error))
+        },
+        progress,
+    );
+    if !outcome.cost.is_finite()
+        && let Some(e) = first_error
+    {
+        return Err(e);
+    }
+    set(&mut work, &vars, &outcome.x);
+    let simulated = Simulation::run(&work, targets, gravity)?;
+    Ok(Fit {
+        model: work,
+        variables: vars,
+        fitted_exercises: fitted.to_vec(),
+        initial,
+        rescaling,
+        fitted: simulated,
+        outcome,
+        runs,
+        options: options.clone(),
+    })
+}
+
+/// One evaluation of a fit's objective: residuals, Jacobian and Σ|error %| over the fitted
+/// exercises; none where the model cannot be simulated.
+type Evaluation = Option<(DVector<f64>, DMatrix<f64>, f64)>;
+
+/// The runs of a fit from `first` (docs/method.md §7): the first run, the kicked restarts, and
+/// the polish when the best run stopped on its iteration limit. The best outcome and every run's.
+fn search(
+    first: &[f64],
+    vars: &[Variable],
+    options: &Options,
+    evaluate: &mut dyn FnMut(&[f64]) -> Evaluation,
+    progress: &mut dyn FnMut(Progress),
+) -> (Outcome, Vec<Outcome>) {
+    let (lo, hi): (Vec<f64>, Vec<f64>) = vars.iter().map(|v| (v.min, v.max)).unzip();
+    let runs_total = 1 + options.restarts;
+    let mut best: Option<Outcome> = None;
+    let mut runs: Vec<Outcome> = Vec::with_capacity(runs_total + 1);
+    let mut random = XorShift::new(options.seed);
+    let mut best_error = f64::INFINITY;
+    let mut solve = |start: &[f64], solver: Settings, run: usize, best_cost: f64| {
+        let mut run_best = f64::INFINITY;
+        minimize(start, &lo, &hi, solver, |x| {
+            let (r, j, error) = evaluate(x)?;
             let cost = 0.5 * r.norm_squared();
             if cost < run_best.min(best_cost) {
-                best_error = fitted
-                    .iter()
-                    .map(|&i| crate::simulation::error_pct(&exercises[i]).abs())
-                    .sum();
+                best_error = error;
             }
             run_best = run_best.min(cost);
             progress(Progress {
@@ -214,7 +263,7 @@ pub fn fit(
     // The runs: the model's values (or the rescaled start), then the kicked restarts.
     for run in 0..runs_total {
         let start: Vec<f64> = match &best {
-            None => first.clone(),
+            None => first.to_vec(),
             Some(b) => b
                 .x
                 .iter()
@@ -243,20 +292,68 @@ pub fn fit(
         runs.push(outcome.clone());
         best = Some(outcome);
     }
-    let outcome = best.expect("at least one run");
+    (best.expect("at least one run"), runs)
+}
+
+/// The fit under the static method: the same objective's shape and solver, each exercise's
+/// force the largest static force over its traced family (`statics.rs`). The simulations
+/// before and after are full static simulations (refined between the traced points).
+pub fn fit_static(
+    model: &Model,
+    targets: &[Target],
+    fitted: &[usize],
+    gravity: bool,
+    options: &Options,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Fit<StaticSimulation>, SimulationError> {
+    let initial = StaticSimulation::run(model, targets, gravity)?;
+    let vars: Vec<Variable> = variables(model)
+        .into_iter()
+        .filter(|v| options.parameters.contains(&v.kind))
+        .collect();
+    let families = statics::families(model, targets, gravity)?;
+    let in_fit: Vec<bool> = (0..targets.len()).map(|i| fitted.contains(&i)).collect();
+    let mut work = model.clone();
+    let first = values(&work, &vars);
+    let mut first_error: Option<SimulationError> = None;
+    let (outcome, runs) = search(
+        &first,
+        &vars,
+        options,
+        &mut |x| {
+            set(&mut work, &vars, x);
+            let peaks = match statics::peaks(&work, &families) {
+                Ok(p) => p,
+                Err(e) => {
+                    first_error.get_or_insert(e);
+                    return None;
+                }
+            };
+            let (r, j) = static_objective::residuals(&work, &peaks, &in_fit, &vars);
+            let error = fitted
+                .iter()
+                .map(|&i| {
+                    let p = &peaks[i];
+                    ((p.posture.largest.force - p.target.force) / p.target.force * 100.0).abs()
+                })
+                .sum();
+            Some((r, j, error))
+        },
+        progress,
+    );
     if !outcome.cost.is_finite()
         && let Some(e) = first_error
     {
         return Err(e);
     }
     set(&mut work, &vars, &outcome.x);
-    let simulated = Simulation::run(&work, targets, gravity)?;
+    let simulated = StaticSimulation::run(&work, targets, gravity)?;
     Ok(Fit {
         model: work,
         variables: vars,
         fitted_exercises: fitted.to_vec(),
         initial,
-        rescaling,
+        rescaling: None,
         fitted: simulated,
         outcome,
         runs,

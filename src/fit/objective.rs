@@ -51,7 +51,7 @@ pub const MEAN_SMOOTHING: f64 = 0.01;
 /// inside). Several muscles' means sit on their band's edge at the optimum; with the exact
 /// hinge the solver's steps crossed and re-crossed it (the row vanishing on one side), and the
 /// fit crawled for thousands of iterations; rounded, every seed tried converges in 500–800.
-fn smooth_hinge(e: f64, eps: f64) -> (f64, f64) {
+pub(crate) fn smooth_hinge(e: f64, eps: f64) -> (f64, f64) {
     let root = (e * e + eps * eps).sqrt();
     (0.5 * (e + root), 0.5 * (1.0 + e / root))
 }
@@ -62,7 +62,7 @@ pub const ACTIVE_RAMP: (f64, f64) = (NEGLIGIBLE_GAIN, 0.05);
 
 /// 0 below the ramp, 1 above, linear between: how much a muscle's short-fibre penalty counts,
 /// and its slope in the gain.
-fn active_weight(gain: f64) -> (f64, f64) {
+pub(crate) fn active_weight(gain: f64) -> (f64, f64) {
     let t = (gain - ACTIVE_RAMP.0) / (ACTIVE_RAMP.1 - ACTIVE_RAMP.0);
     if (0.0..=1.0).contains(&t) {
         (t, 1.0 / (ACTIVE_RAMP.1 - ACTIVE_RAMP.0))

@@ -5,7 +5,7 @@ use super::Fit;
 use crate::format::patch::{ParameterChange, PatchError, patch_muscle_parameters};
 
 /// `text` (the model file the fit's model was read from) with the fitted Lom and Lst.
-pub fn write_back(text: &str, fit: &Fit) -> Result<String, PatchError> {
+pub fn write_back<S>(text: &str, fit: &Fit<S>) -> Result<String, PatchError> {
     let changes: Vec<ParameterChange> = fit
         .variables
         .iter()

@@ -7,7 +7,7 @@ pub mod table;
 
 pub use curves::Curves;
 pub use equilibrium::{EquilibriumError, State, Unit};
-pub use sensitivity::ForceDerivatives;
+pub use sensitivity::{FibreAtForce, ForceDerivatives};
 
 use crate::format::document::TendonModel;
 use crate::model::Muscle;

@@ -96,6 +96,50 @@ impl Unit {
     }
 }
 
+/// The normalised fibre length where a unit carries a given tendon force at a given length, and
+/// its partial derivatives in the force and (the force held) in Lom and Lst.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FibreAtForce {
+    pub fibre: f64,
+    /// 1/N.
+    pub per_force: f64,
+    /// 1/m.
+    pub per_optimal_fiber_length: f64,
+    pub per_tendon_slack_length: f64,
+}
+
+impl Unit {
+    /// The fibre at musculotendon length `mtl` carrying tendon force `force` (N, from the
+    /// passive to the full force): the tendon stretches to the strain ε where f_T(ε) = F/Fom
+    /// (none for a rigid tendon), leaving the fibre the projection L_mt − Lst(1 + ε), so
+    /// l̃ = √((proj/Lom)² + sin²α₀). It is how the static method's forces set the fibre lengths;
+    /// `dfom_dlom` as for `force_derivatives`.
+    pub fn fibre_at_force(&self, mtl: f64, force: f64, dfom_dlom: f64) -> FibreAtForce {
+        let lom = self.optimal_fiber_length;
+        let lst = self.tendon_slack_length;
+        let fom = self.max_isometric_force;
+        let sin = self.pennation_angle.sin();
+        let (strain, de_df) = if self.rigid_tendon || force <= 0.0 {
+            (0.0, 0.0)
+        } else {
+            let strain = self.curves.tendon_strain(force / fom);
+            (strain, 1.0 / self.curves.tendon(strain).1)
+        };
+        let proj = (mtl - lst * (1.0 + strain)).max(0.0);
+        let l = ((proj / lom).powi(2) + sin * sin).sqrt();
+        // ∂l̃/∂proj, and how proj moves with F and Lom through the strain.
+        let dl_dproj = proj / (lom * lom * l);
+        let dproj_df = -lst * de_df / fom;
+        let dproj_dlom = lst * de_df * force * dfom_dlom / (fom * fom);
+        FibreAtForce {
+            fibre: l,
+            per_force: dl_dproj * dproj_df,
+            per_optimal_fiber_length: dl_dproj * dproj_dlom - proj * proj / (lom.powi(3) * l),
+            per_tendon_slack_length: -dl_dproj * (1.0 + strain),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -239,5 +283,74 @@ mod tests {
             }
         }
         assert!(checked > 40, "{checked}");
+    }
+
+    #[test]
+    fn the_fibre_at_a_force_is_the_equilibrium_fibre_and_its_derivatives_central_differences() {
+        let mut checked = 0;
+        for set in [CurveSet::Thesis, CurveSet::Thelen2003] {
+            for pen in [0.0, 0.3] {
+                for rigid in [false, true] {
+                    for by_volume in [true, false] {
+                        let (lom, lst) = (0.12, 0.10);
+                        let make = |lom: f64, lst: f64| unit(set, pen, rigid, by_volume, lom, lst);
+                        let u = make(lom, lst);
+                        let dfom = |u: &Unit| {
+                            if by_volume {
+                                -u.max_isometric_force / u.optimal_fiber_length
+                            } else {
+                                0.0
+                            }
+                        };
+                        for mtl in [0.1912, 0.2113, 0.2341] {
+                            for a in [0.0, 0.3, 1.0] {
+                                let state = u.equilibrium(mtl, a).unwrap();
+                                let at = u.fibre_at_force(mtl, state.force, dfom(&u));
+                                assert!(
+                                    (at.fibre - state.normalized_fiber_length).abs() <= 1e-9,
+                                    "{set:?} {pen} {rigid} {mtl} {a}: {} vs {}",
+                                    at.fibre,
+                                    state.normalized_fiber_length
+                                );
+                                let f = state.force;
+                                let l = |lom: f64, lst: f64, f: f64| {
+                                    let u = make(lom, lst);
+                                    u.fibre_at_force(mtl, f, dfom(&u)).fibre
+                                };
+                                if f < 1e-3 {
+                                    // No force: the tendon is slack, its strain one-sided.
+                                    continue;
+                                }
+                                let (h, hf) = (1e-7, 1e-4 * f);
+                                for (what, analytic, fd) in [
+                                    (
+                                        "F",
+                                        at.per_force,
+                                        (l(lom, lst, f + hf) - l(lom, lst, f - hf)) / (2.0 * hf),
+                                    ),
+                                    (
+                                        "Lom",
+                                        at.per_optimal_fiber_length,
+                                        (l(lom + h, lst, f) - l(lom - h, lst, f)) / (2.0 * h),
+                                    ),
+                                    (
+                                        "Lst",
+                                        at.per_tendon_slack_length,
+                                        (l(lom, lst + h, f) - l(lom, lst - h, f)) / (2.0 * h),
+                                    ),
+                                ] {
+                                    assert!(
+                                        (analytic - fd).abs() <= 1e-6 * analytic.abs().max(1e-3),
+                                        "{set:?} {pen} {rigid} {by_volume} {mtl} {a} {what}: {analytic} vs {fd}"
+                                    );
+                                }
+                                checked += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(checked >= 100, "{checked}");
     }
 }

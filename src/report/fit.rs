@@ -23,7 +23,7 @@ fn key(kind: MuscleParameter) -> &'static str {
 }
 
 /// Whether `kind` of muscle `muscle` was fitted, and if so whether it ended on a bound.
-fn fitted_at_bound(f: &Fit, muscle: usize, kind: MuscleParameter) -> Option<bool> {
+fn fitted_at_bound<S>(f: &Fit<S>, muscle: usize, kind: MuscleParameter) -> Option<bool> {
     f.variables
         .iter()
         .zip(&f.outcome.x)
@@ -36,6 +36,45 @@ fn fitted_at_bound(f: &Fit, muscle: usize, kind: MuscleParameter) -> Option<bool
 /// `"fitted_parameter": false` and its fitted value equal to its initial one).
 pub fn to_json_value(initial_model: &Model, f: &Fit) -> serde_json::Value {
     let mut v = super::simulation::to_json_value(&f.model, &f.fitted);
+    v["initial_total_abs_error_pct"] = serde_json::json!(f.initial.total_abs_error_pct());
+    v["start"] = match &f.rescaling {
+        None => serde_json::json!({ "kind": "model" }),
+        Some(r) => serde_json::json!({
+            "kind": "rescaled",
+            "total_abs_error_pct": r.simulation.total_abs_error_pct(),
+            "muscles": r.model.muscles.iter().zip(&r.ratios).map(|(m, ratio)| serde_json::json!({
+                "muscle": m.name,
+                "ratio": ratio.map(|x| x.ratio),
+                "exercises": ratio.map_or(0, |x| x.exercises),
+                "optimal_fiber_length_m": m.optimal_fiber_length.value,
+                "tendon_slack_length_m": m.tendon_slack_length.value,
+                "max_isometric_force_n": m.max_isometric_force(),
+            })).collect::<Vec<_>>(),
+            "exercises": r.simulation.exercises.iter().map(|e| serde_json::json!({
+                "name": e.exercise, "force_n": e.force, "error_pct": error_pct(e),
+            })).collect::<Vec<_>>(),
+        }),
+    };
+    let names: Vec<&str> = f
+        .fitted
+        .exercises
+        .iter()
+        .map(|e| e.exercise.as_str())
+        .collect();
+    add_search(&mut v, initial_model, f, &names);
+    v
+}
+
+/// The fields every fit's JSON has, whatever its method: the search (iterations, runs,
+/// convergence, cost), the fitted exercises (of `exercises`, the simulated ones' names) and
+/// every muscle's parameters (a parameter not fitted has `"fitted_parameter": false` and its
+/// fitted value equal to its initial one).
+pub fn add_search<S>(
+    v: &mut serde_json::Value,
+    initial_model: &Model,
+    f: &Fit<S>,
+    exercises: &[&str],
+) {
     let all = variables(initial_model);
     let parameters: Vec<serde_json::Value> = f
         .model
@@ -64,25 +103,6 @@ pub fn to_json_value(initial_model: &Model, f: &Fit) -> serde_json::Value {
             entry
         })
         .collect();
-    v["initial_total_abs_error_pct"] = serde_json::json!(f.initial.total_abs_error_pct());
-    v["start"] = match &f.rescaling {
-        None => serde_json::json!({ "kind": "model" }),
-        Some(r) => serde_json::json!({
-            "kind": "rescaled",
-            "total_abs_error_pct": r.simulation.total_abs_error_pct(),
-            "muscles": r.model.muscles.iter().zip(&r.ratios).map(|(m, ratio)| serde_json::json!({
-                "muscle": m.name,
-                "ratio": ratio.map(|x| x.ratio),
-                "exercises": ratio.map_or(0, |x| x.exercises),
-                "optimal_fiber_length_m": m.optimal_fiber_length.value,
-                "tendon_slack_length_m": m.tendon_slack_length.value,
-                "max_isometric_force_n": m.max_isometric_force(),
-            })).collect::<Vec<_>>(),
-            "exercises": r.simulation.exercises.iter().map(|e| serde_json::json!({
-                "name": e.exercise, "force_n": e.force, "error_pct": error_pct(e),
-            })).collect::<Vec<_>>(),
-        }),
-    };
     v["iterations"] = serde_json::json!(f.iterations());
     v["evaluations"] = serde_json::json!(f.evaluations());
     v["converged"] = serde_json::json!(f.outcome.converged);
@@ -100,11 +120,44 @@ pub fn to_json_value(initial_model: &Model, f: &Fit) -> serde_json::Value {
     v["fitted_exercises"] = serde_json::json!(
         f.fitted_exercises
             .iter()
-            .map(|&i| f.fitted.exercises[i].exercise.clone())
+            .map(|&i| exercises[i])
             .collect::<Vec<_>>()
     );
     v["parameters"] = serde_json::json!(parameters);
-    v
+}
+
+/// Per muscle, Lom and Lst before and after the fit, a `*` marking a value on its bound; and
+/// how many ended on a bound.
+pub fn parameter_table<S>(o: &mut String, initial_model: &Model, f: &Fit<S>) {
+    let _ = writeln!(
+        o,
+        "{:<10} {:>10} {:>10} {:>10} {:>10}",
+        "muscle", "Lom0 (m)", "Lom (m)", "Lst0 (m)", "Lst (m)"
+    );
+    let mut on_bound = 0;
+    for (i, m) in f.model.muscles.iter().enumerate() {
+        let initial = &initial_model.muscles[i];
+        let mut mark = |kind: MuscleParameter| {
+            if fitted_at_bound(f, i, kind) == Some(true) {
+                on_bound += 1;
+                "*"
+            } else {
+                " "
+            }
+        };
+        let lom = mark(MuscleParameter::OptimalFiberLength);
+        let lst = mark(MuscleParameter::TendonSlackLength);
+        let _ = writeln!(
+            o,
+            "{:<10} {:>10.4} {:>9.4}{lom} {:>10.4} {:>9.4}{lst}",
+            m.name,
+            initial.optimal_fiber_length.value,
+            m.optimal_fiber_length.value,
+            initial.tendon_slack_length.value,
+            m.tendon_slack_length.value,
+        );
+    }
+    let _ = writeln!(o, "parameters on a bound (*): {on_bound}");
 }
 
 pub fn to_json(initial_model: &Model, f: &Fit) -> String {

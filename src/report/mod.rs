@@ -7,4 +7,5 @@ pub mod fit;
 pub mod html;
 pub mod provenance;
 pub mod simulation;
+pub mod static_fit;
 pub mod statics;

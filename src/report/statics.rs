@@ -20,6 +20,8 @@ struct JsonMuscle<'a> {
     passive_force_n: f64,
     full_force_n: f64,
     musculotendon_length_m: f64,
+    /// l/Lom at the muscle's force.
+    normalized_fiber_length: f64,
 }
 
 #[derive(Serialize)]
@@ -107,6 +109,13 @@ pub fn to_json_value(model: &Model, s: &StaticSimulation) -> serde_json::Value {
                         passive_force_n: e.posture.bounds.passive[i],
                         full_force_n: e.posture.bounds.active[i],
                         musculotendon_length_m: e.posture.equilibrium.lengths[i],
+                        normalized_fiber_length: crate::muscle::Unit::of(m)
+                            .fibre_at_force(
+                                e.posture.equilibrium.lengths[i],
+                                e.pattern.muscle_forces[i],
+                                0.0,
+                            )
+                            .fibre,
                     })
                     .collect(),
             })

@@ -8,10 +8,11 @@
 
 pub mod equilibrium;
 pub mod programme;
+pub mod sensitivity;
 
 use super::posture::Posture;
 use super::{ExerciseError, Family, GeometryError, Simulator};
-use crate::model::{CoordinateIndex, JointIndex};
+use crate::model::{CoordinateIndex, JointIndex, Model};
 use crate::muscle::Unit;
 use crate::numeric::brent;
 use equilibrium::Equilibrium;
@@ -21,6 +22,8 @@ use programme::{Bounds, Largest, Pattern, ProgrammeError};
 const REFINE_TOLERANCE: f64 = 1e-7;
 /// Bisections of an activation that reproduces a muscle force (2⁻⁶⁰ of [0, 1]).
 const ACTIVATION_BISECTIONS: usize = 60;
+/// How far short of a pattern's force (share of Fom) its activation's force may stay.
+const ACTIVATION_SLACK: f64 = 1e-12;
 
 /// One posture's static programme: its equilibrium, the muscles' force ranges and the largest
 /// force.
@@ -30,6 +33,48 @@ pub struct StaticPosture {
     pub equilibrium: Equilibrium,
     pub bounds: Bounds,
     pub largest: Largest,
+}
+
+impl StaticPosture {
+    /// The programme at posture `q` with `equilibrium` there: the muscles' force ranges at its
+    /// lengths with `model`'s parameters, and the largest force.
+    pub fn solve(
+        model: &Model,
+        q: &[f64],
+        equilibrium: Equilibrium,
+    ) -> Result<StaticPosture, StaticError> {
+        let mut bounds = Bounds {
+            passive: Vec::with_capacity(model.muscles.len()),
+            active: Vec::with_capacity(model.muscles.len()),
+        };
+        for (muscle, &length) in model.muscles.iter().zip(&equilibrium.lengths) {
+            let unit = Unit::of(muscle);
+            let at = |a: f64| {
+                unit.equilibrium(length, a)
+                    .map(|s| s.force)
+                    .map_err(|source| StaticError::Equilibrium {
+                        muscle: muscle.name.clone(),
+                        source,
+                    })
+            };
+            // The force rises with activation; rounding may not.
+            let (passive, active) = (at(0.0)?, at(1.0)?);
+            if !(passive.is_finite() && active.is_finite()) {
+                return Err(StaticError::Unbounded {
+                    muscle: muscle.name.clone(),
+                });
+            }
+            bounds.passive.push(passive);
+            bounds.active.push(active.max(passive));
+        }
+        let largest = programme::largest(&equilibrium, &bounds).map_err(StaticError::Programme)?;
+        Ok(StaticPosture {
+            q: q.to_vec(),
+            equilibrium,
+            bounds,
+            largest,
+        })
+    }
 }
 
 impl StaticResult {
@@ -70,38 +115,23 @@ impl Simulator<'_> {
         stabilised: &[JointIndex],
         q: &[f64],
     ) -> Result<StaticPosture, StaticError> {
+        let equilibrium = self.equilibrium_at(protocol, stabilised, q)?;
+        StaticPosture::solve(self.model, q, equilibrium)
+    }
+
+    /// The equilibrium at posture `q` of `protocol` with the joints `stabilised` held: it
+    /// depends on the posture alone, not on the muscles' parameters.
+    pub fn equilibrium_at(
+        &self,
+        protocol: usize,
+        stabilised: &[JointIndex],
+        q: &[f64],
+    ) -> Result<Equilibrium, StaticError> {
         let m = self.model;
         let (frames, paths) = self.paths_at(q);
         GeometryError::inside(m, &paths).map_err(StaticError::Geometry)?;
-        let equilibrium =
-            Equilibrium::new(self, &frames, &paths, &m.protocols[protocol], stabilised)
-                .ok_or(StaticError::NoAxis)?;
-        let mut bounds = Bounds {
-            passive: Vec::with_capacity(m.muscles.len()),
-            active: Vec::with_capacity(m.muscles.len()),
-        };
-        for (muscle, &length) in m.muscles.iter().zip(&paths.lengths) {
-            let unit = Unit::of(muscle);
-            let at = |a: f64| {
-                unit.equilibrium(length, a)
-                    .map(|s| s.force)
-                    .map_err(|source| StaticError::Equilibrium {
-                        muscle: muscle.name.clone(),
-                        source,
-                    })
-            };
-            // The force rises with activation; rounding may not.
-            let passive = at(0.0)?;
-            bounds.passive.push(passive);
-            bounds.active.push(at(1.0)?.max(passive));
-        }
-        let largest = programme::largest(&equilibrium, &bounds).map_err(StaticError::Programme)?;
-        Ok(StaticPosture {
-            q: q.to_vec(),
-            equilibrium,
-            bounds,
-            largest,
-        })
+        Equilibrium::new(self, &frames, &paths, &m.protocols[protocol], stabilised)
+            .ok_or(StaticError::NoAxis)
     }
 
     /// The static maximum along `family` with the joints `stabilised` held.
@@ -136,14 +166,12 @@ impl Simulator<'_> {
             Some(s) if s.largest.force > scanned[best].as_ref().unwrap().largest.force => s,
             _ => scanned[best].clone().unwrap(),
         };
-        let floor = chosen.largest.force * (1.0 - programme::FORCE_SHARE);
         let pattern =
-            programme::least_effort(&chosen.equilibrium, &chosen.bounds, floor).map_err(|e| {
-                ExerciseError::Static {
+            programme::least_effort(&chosen.equilibrium, &chosen.bounds, chosen.largest.force)
+                .map_err(|e| ExerciseError::Static {
                     exercise: exercise.into(),
                     reason: e.to_string(),
-                }
-            })?;
+                })?;
         let activations = m
             .muscles
             .iter()
@@ -221,20 +249,24 @@ impl Simulator<'_> {
     }
 }
 
-/// The activation in [0, 1] whose equilibrium force at `length` is `force` (bisection: the force
-/// rises monotonically with activation).
+/// The least activation in [0, 1] whose equilibrium force at `length` reaches `force` to
+/// ACTIVATION_SLACK of Fom (bisection: the force rises monotonically with activation). Where the
+/// activation hardly changes the force (a fibre far off its force–length curve, a range of
+/// micronewtons) every activation reproduces it and the least is reported, not the rounding's
+/// choice.
 pub fn activation_for(unit: &Unit, length: f64, force: f64) -> f64 {
     let f = |a: f64| unit.equilibrium(length, a).map_or(f64::NAN, |s| s.force);
+    let reach = force - ACTIVATION_SLACK * unit.max_isometric_force;
     let (mut lo, mut hi) = (0.0, 1.0);
-    if force <= f(0.0) {
+    if reach <= f(0.0) {
         return 0.0;
     }
-    if force >= f(1.0) {
+    if reach >= f(1.0) {
         return 1.0;
     }
     for _ in 0..ACTIVATION_BISECTIONS {
         let mid = 0.5 * (lo + hi);
-        if f(mid) < force {
+        if f(mid) < reach {
             lo = mid;
         } else {
             hi = mid;
@@ -257,4 +289,6 @@ pub enum StaticError {
     },
     #[error(transparent)]
     Programme(ProgrammeError),
+    #[error("muscle '{muscle}': its passive or full force is not finite at this posture")]
+    Unbounded { muscle: String },
 }

@@ -3,9 +3,10 @@
 //!
 //! - the **largest force**: maximise F over muscle forces F_m ∈ [P_m, A_m], contact forces
 //!   n_c ≥ 0 and F ≥ 0 subject to the equilibrium rows.
-//! - the **least effort** among the force sets reaching F* to 1e-9: minimise Σ ((F_m − P_m) /
-//!   (A_m − P_m))², the activations' squares where the force is linear in activation (a rigid
-//!   tendon), a strictly convex QP in the muscle forces, so the pattern is unique.
+//! - the **least effort** among the force sets reaching F* to 1e-9: minimise Σ u_m², u_m =
+//!   (F_m − P_m)/(A_m − P_m) each muscle's share of its force range (its activation where the
+//!   force is linear in activation, a rigid tendon), a strictly convex QP in the shares, so the
+//!   pattern is unique.
 //!
 //! Interior-point solutions meet the equalities to the solver's tolerance only, so the least-
 //! effort pattern is polished: the minimum-norm correction of the forces off their bounds that
@@ -22,6 +23,8 @@ use nalgebra::{DMatrix, DVector};
 const TOLERANCE: f64 = 1e-10;
 /// The least-effort pattern reaches F* to this share.
 pub const FORCE_SHARE: f64 = 1e-9;
+/// The shares tried after FORCE_SHARE where the solver fails.
+const WIDER_SHARES: [f64; 2] = [1e-8, 1e-7];
 /// A force within this share of its range from a bound is held there by the polish.
 const ON_BOUND: f64 = 1e-7;
 /// Rounds of the polish (each a Newton step on linear rows: the second meets them to rounding
@@ -43,11 +46,17 @@ pub struct Bounds {
     pub active: Vec<f64>,
 }
 
-/// The largest force.
+/// The largest force, with how it moves per newton of each muscle's force bounds (the envelope,
+/// `sensitivity.rs`), from the interior point's dual solution: dual feasible and, where the
+/// optimal vertex is degenerate and the multipliers are not unique, one of them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Largest {
     /// F*, N.
     pub force: f64,
+    /// ∂F*/∂A_m ≥ 0 per muscle.
+    pub per_active: Vec<f64>,
+    /// ∂F*/∂P_m ≤ 0 per muscle.
+    pub per_passive: Vec<f64>,
 }
 
 /// One set of forces in equilibrium.
@@ -61,9 +70,18 @@ pub struct Pattern {
     pub contact_forces: Vec<f64>,
 }
 
-/// The programme's matrices: variables [F_1 … F_M, n_1 … n_C, F]; rows the equilibrium's
-/// free coordinates (zero cone), then F_m ≤ A_m, −F_m ≤ −P_m, −n_c ≤ 0, −F ≤ −F_min
-/// (non-negative cone).
+/// Muscle `i`'s force range A_i − P_i (zero for a unit whose activation changes nothing).
+pub fn range(bounds: &Bounds, i: usize) -> f64 {
+    (bounds.active[i] - bounds.passive[i]).max(0.0)
+}
+
+/// The programme's matrices: variables [u_1 … u_M, n_1 … n_C, F], u_m = (F_m − P_m)/(A_m − P_m)
+/// each muscle's share of its force range; rows the equilibrium's free coordinates (zero cone,
+/// the passive forces on the right-hand side), then u_m ≤ 1, −u_m ≤ 0, −n_c ≤ 0, −F ≤ −F_min
+/// (non-negative cone). In the shares the least-effort objective has a unit Hessian, where in
+/// the forces its weights 1/(A_m − P_m)² spanned 1e-5 to 1e12 (a muscle of 0.6 mN range) and
+/// the solver stopped on numerical errors; the largest-force programme was as fragile in the
+/// forces for a range that small.
 struct Rows {
     a: CscMatrix<f64>,
     b: Vec<f64>,
@@ -78,12 +96,12 @@ fn rows(eq: &Equilibrium, bounds: &Bounds, least_force: f64) -> Rows {
     let n = m + k + 1;
     let mut colptr = Vec::with_capacity(n + 1);
     let (mut rowval, mut nzval) = (Vec::new(), Vec::new());
-    let mut column = |generalized: &[f64], bound_rows: &[(usize, f64)]| {
+    let mut column = |generalized: &[f64], scale: f64, bound_rows: &[(usize, f64)]| {
         colptr.push(rowval.len());
         for (row, &q) in eq.free.iter().enumerate() {
-            if generalized[q] != 0.0 {
+            if generalized[q] != 0.0 && scale != 0.0 {
                 rowval.push(row);
-                nzval.push(generalized[q]);
+                nzval.push(scale * generalized[q]);
             }
         }
         for &(row, v) in bound_rows {
@@ -92,17 +110,25 @@ fn rows(eq: &Equilibrium, bounds: &Bounds, least_force: f64) -> Rows {
         }
     };
     for (i, r) in c.muscles.iter().enumerate() {
-        column(r, &[(e + i, 1.0), (e + m + i, -1.0)]);
+        column(r, range(bounds, i), &[(e + i, 1.0), (e + m + i, -1.0)]);
     }
     for (j, r) in c.contacts.iter().enumerate() {
-        column(r, &[(e + 2 * m + j, -1.0)]);
+        column(r, 1.0, &[(e + 2 * m + j, -1.0)]);
     }
-    column(&c.apparatus, &[(e + 2 * m + k, -1.0)]);
+    column(&c.apparatus, 1.0, &[(e + 2 * m + k, -1.0)]);
     colptr.push(rowval.len());
     let rows_total = e + 2 * m + k + 1;
     let mut b: Vec<f64> = eq.free.iter().map(|&q| -c.gravity[q]).collect();
-    b.extend(&bounds.active);
-    b.extend(bounds.passive.iter().map(|p| -p));
+    for (row, &q) in eq.free.iter().enumerate() {
+        b[row] -= c
+            .muscles
+            .iter()
+            .zip(&bounds.passive)
+            .map(|(r, p)| p * r[q])
+            .sum::<f64>();
+    }
+    b.extend(std::iter::repeat_n(1.0, m));
+    b.extend(std::iter::repeat_n(0.0, m));
     b.extend(std::iter::repeat_n(0.0, k));
     b.push(-least_force);
     Rows {
@@ -117,49 +143,103 @@ fn rows(eq: &Equilibrium, bounds: &Bounds, least_force: f64) -> Rows {
     }
 }
 
-fn settings() -> DefaultSettings<f64> {
+/// The tolerances tried in turn: where the interior point stops on a numerical error at the
+/// tightest, it is solved again at the next.
+const TOLERANCES: [f64; 2] = [TOLERANCE, 1e-8];
+/// The interior point's iteration limit (it needs 10–30; 200 by default).
+const MAX_ITERATIONS: u32 = 1000;
+
+fn settings(tolerance: f64) -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
-        .tol_gap_abs(TOLERANCE)
-        .tol_gap_rel(TOLERANCE)
-        .tol_feas(TOLERANCE)
+        .tol_gap_abs(tolerance)
+        .tol_gap_rel(tolerance)
+        .tol_feas(tolerance)
+        .max_iter(MAX_ITERATIONS)
         .build()
         .expect("valid settings")
 }
 
-/// Solves ½xᵀPx + qᵀx over `rows`; the primal solution.
-fn solve(p: &CscMatrix<f64>, q: &[f64], r: &Rows) -> Result<Vec<f64>, ProgrammeError> {
-    let mut solver = DefaultSolver::new(p, q, &r.a, &r.b, &r.cones, settings())
-        .map_err(|e| ProgrammeError::Solver(format!("{e:?}")))?;
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(solver.solution.x.clone()),
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-            Err(ProgrammeError::Infeasible)
+/// Solves ½xᵀPx + qᵀx over `rows`; the primal solution and the rows' duals z (the optimal
+/// value moves by −z per unit of b).
+fn solve(p: &CscMatrix<f64>, q: &[f64], r: &Rows) -> Result<(Vec<f64>, Vec<f64>), ProgrammeError> {
+    let mut last = ProgrammeError::Solver("not run".into());
+    for tolerance in TOLERANCES {
+        let mut solver = DefaultSolver::new(p, q, &r.a, &r.b, &r.cones, settings(tolerance))
+            .map_err(|e| ProgrammeError::Solver(format!("{e:?}")))?;
+        solver.solve();
+        match solver.solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                return Ok((solver.solution.x.clone(), solver.solution.z.clone()));
+            }
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                return Err(ProgrammeError::Infeasible);
+            }
+            other => last = ProgrammeError::Solver(format!("{other:?}")),
         }
-        other => Err(ProgrammeError::Solver(format!("{other:?}"))),
     }
+    Err(last)
 }
 
 /// The largest exercise force the muscles hold in equilibrium at `eq`.
 pub fn largest(eq: &Equilibrium, bounds: &Bounds) -> Result<Largest, ProgrammeError> {
     let r = rows(eq, bounds, 0.0);
-    let n = r.muscles + r.contacts + 1;
+    let (m, e) = (r.muscles, eq.free.len());
+    let n = m + r.contacts + 1;
     let mut q = vec![0.0; n];
     q[n - 1] = -1.0;
-    let x = solve(&CscMatrix::zeros((n, n)), &q, &r)?;
-    Ok(Largest { force: x[n - 1] })
+    let (x, z) = solve(&CscMatrix::zeros((n, n)), &q, &r)?;
+    // The envelope: F* = −(optimal value), and the value moves by −z_q per unit of b_q and by
+    // z_q·x_j per unit of a_qj. With F_m = P_m + (A_m − P_m)·u_m, b holding −Σ P_m·r_m and a the
+    // columns (A_m − P_m)·r_m, c_m = −Σ_q z_q·r_m,q gives ∂F*/∂A_m = c_m·u_m and
+    // ∂F*/∂P_m = c_m·(1 − u_m) (c_m vanishes unless the muscle is on a bound).
+    let (per_active, per_passive) = (0..m)
+        .map(|i| {
+            let r_i = &eq.columns.muscles[i];
+            let c: f64 = -eq
+                .free
+                .iter()
+                .zip(&z[..e])
+                .map(|(&q, z)| z * r_i[q])
+                .sum::<f64>();
+            let u = x[i].clamp(0.0, 1.0);
+            (c * u, c * (1.0 - u))
+        })
+        .unzip();
+    Ok(Largest {
+        force: x[n - 1],
+        per_active,
+        per_passive,
+    })
 }
 
 /// Each muscle's force range, floored so that a muscle whose activation changes nothing keeps a
-/// finite weight.
-fn span(bounds: &Bounds, i: usize) -> f64 {
+/// finite scale (in the polish and in its share).
+pub fn span(bounds: &Bounds, i: usize) -> f64 {
     (bounds.active[i] - bounds.passive[i]).max(1e-9 * bounds.active[i].abs().max(1.0))
 }
 
-/// The least-effort forces holding at least `force` (in practice F*·(1 − FORCE_SHARE)),
-/// polished so that every equilibrium row balances to rounding.
+/// The least-effort forces holding at least F*·(1 − FORCE_SHARE), `largest` = F*, polished so
+/// that every equilibrium row balances to rounding. Where the interior point fails on that
+/// thin set (F* itself is solved to about 1e-10 of itself), the share is widened to
+/// WIDER_SHARES in turn.
 pub fn least_effort(
+    eq: &Equilibrium,
+    bounds: &Bounds,
+    largest: f64,
+) -> Result<Pattern, ProgrammeError> {
+    let mut last = ProgrammeError::Solver("not run".into());
+    for share in std::iter::once(FORCE_SHARE).chain(WIDER_SHARES) {
+        match least_effort_above(eq, bounds, largest * (1.0 - share)) {
+            Err(ProgrammeError::Solver(e)) => last = ProgrammeError::Solver(e),
+            other => return other,
+        }
+    }
+    Err(last)
+}
+
+/// The least-effort pattern holding at least `force`.
+fn least_effort_above(
     eq: &Equilibrium,
     bounds: &Bounds,
     force: f64,
@@ -167,27 +247,18 @@ pub fn least_effort(
     let r = rows(eq, bounds, force);
     let (m, k) = (r.muscles, r.contacts);
     let n = m + k + 1;
-    // ½xᵀPx + qᵀx = Σ w (x − P)² + const, w = 1/span².
-    let w: Vec<f64> = (0..m).map(|i| span(bounds, i).powi(-2)).collect();
+    // ½xᵀPx = Σ u_m².
     let p = CscMatrix::new(
         n,
         n,
         (0..=n).map(|j| j.min(m)).collect(),
         (0..m).collect(),
-        w.iter().map(|w| 2.0 * w).collect(),
+        vec![2.0; m],
     );
-    let q: Vec<f64> = (0..n)
-        .map(|j| {
-            if j < m {
-                -2.0 * w[j] * bounds.passive[j]
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    let mut x = solve(&p, &q, &r)?;
+    let (mut x, _) = solve(&p, &vec![0.0; n], &r)?;
     for (i, v) in x.iter_mut().enumerate().take(m) {
-        *v = v.clamp(bounds.passive[i], bounds.active[i]);
+        *v = (bounds.passive[i] + range(bounds, i) * v.clamp(0.0, 1.0))
+            .clamp(bounds.passive[i], bounds.active[i]);
     }
     for v in x.iter_mut().skip(m).take(k) {
         *v = v.max(0.0);

@@ -1,0 +1,149 @@
+//! The static method's forces as the fit sees them (docs/fit.md, the static method): each
+//! exercise's largest static force over the points of its traced family, with the least-effort
+//! pattern there and the derivatives of both in every Lom and Lst.
+//!
+//! The equilibrium at each traced point depends on the posture alone, so it is built once per
+//! fit; an evaluation re-solves only the muscles' force ranges and the programmes. The force is
+//! the maximum over the traced points, not refined between them as `simulate` does: a traced
+//! point is generically not a change of the programme's optimal vertex, so the held posture's
+//! derivatives are exact there, where the refined maximum sits on such a change (a kink in the
+//! parameters). The maximum over points has kinks only where the best point changes; the
+//! restarts get past them (docs/fit.md has the figures, and the refined forces' difference).
+
+use crate::exercise::statics::equilibrium::Equilibrium;
+use crate::exercise::statics::programme::{self, Pattern};
+use crate::exercise::statics::sensitivity::{self, BoundDerivatives};
+use crate::exercise::statics::{StaticError, StaticPosture};
+use crate::exercise::{ExerciseError, Simulator};
+use crate::format::targets::Target;
+use crate::model::Model;
+use crate::muscle::FibreAtForce;
+use crate::simulation::SimulationError;
+use nalgebra::DMatrix;
+
+/// One exercise's traced family with the equilibrium at each point (none where a path's end is
+/// inside its obstacle or the programme cannot be set up).
+#[derive(Clone, Debug)]
+pub struct StaticFamily {
+    pub target: Target,
+    /// The traced postures, rad.
+    pub postures: Vec<Vec<f64>>,
+    pub points: Vec<Option<Equilibrium>>,
+}
+
+/// The families of `targets` and their equilibria, each protocol's stabilised joints held.
+pub fn families(
+    model: &Model,
+    targets: &[Target],
+    gravity: bool,
+) -> Result<Vec<StaticFamily>, SimulationError> {
+    let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
+    targets
+        .iter()
+        .map(|t| {
+            let family = sim.family(t)?;
+            let protocol = family.protocol;
+            let stabilised = &model.protocols[protocol].stabilised;
+            let points = family
+                .trace
+                .points
+                .iter()
+                .map(|p| sim.equilibrium_at(protocol, stabilised, &p.q).ok())
+                .collect();
+            Ok(StaticFamily {
+                target: t.clone(),
+                postures: family.trace.points.iter().map(|p| p.q.clone()).collect(),
+                points,
+            })
+        })
+        .collect()
+}
+
+/// An exercise's best traced point with `model`'s parameters.
+#[derive(Clone, Debug)]
+pub struct Peak {
+    pub target: Target,
+    /// The traced point.
+    pub point: usize,
+    pub posture: StaticPosture,
+    pub pattern: Pattern,
+    /// Per muscle, the fibre at the pattern's force.
+    pub fibres: Vec<FibreAtForce>,
+    pub bounds: Vec<BoundDerivatives>,
+    /// dF*/dp per parameter (2k Lom, 2k + 1 Lst of muscle k).
+    pub force_derivatives: Vec<f64>,
+    /// dF_m/dp of the pattern: row m, column p.
+    pub pattern_derivatives: DMatrix<f64>,
+}
+
+impl Peak {
+    /// Muscle `i`'s share of its force range, (F_i − P_i)/(A_i − P_i): the activation where
+    /// the force is linear in it (a rigid tendon), and what the least-effort pattern minimises.
+    pub fn share(&self, i: usize) -> f64 {
+        let b = &self.posture.bounds;
+        (self.pattern.muscle_forces[i] - b.passive[i]) / programme::span(b, i)
+    }
+}
+
+/// Every family's peak with `model`'s parameters.
+pub fn peaks(model: &Model, families: &[StaticFamily]) -> Result<Vec<Peak>, SimulationError> {
+    families.iter().map(|f| peak(model, f)).collect()
+}
+
+fn peak(model: &Model, family: &StaticFamily) -> Result<Peak, SimulationError> {
+    let exercise = &family.target.exercise;
+    let failed = |reason: String| {
+        SimulationError::Exercise(ExerciseError::Static {
+            exercise: exercise.clone(),
+            reason,
+        })
+    };
+    let mut best: Option<(usize, StaticPosture)> = None;
+    let mut first_error: Option<StaticError> = None;
+    for (k, eq) in family.points.iter().enumerate() {
+        let Some(eq) = eq else { continue };
+        match StaticPosture::solve(model, &family.postures[k], eq.clone()) {
+            Ok(s) => {
+                if best
+                    .as_ref()
+                    .is_none_or(|(_, b)| s.largest.force > b.largest.force)
+                {
+                    best = Some((k, s));
+                }
+            }
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    let Some((point, posture)) = best else {
+        return Err(failed(first_error.map_or_else(
+            || "no traced posture of the family has a static equilibrium".to_string(),
+            |e| e.to_string(),
+        )));
+    };
+    let eq = &posture.equilibrium;
+    let pattern = programme::least_effort(eq, &posture.bounds, posture.largest.force)
+        .map_err(|e| failed(e.to_string()))?;
+    let bounds = sensitivity::bound_derivatives(model, eq);
+    let force_derivatives = sensitivity::largest_derivatives(&posture.largest, &bounds);
+    let pattern_derivatives = sensitivity::pattern_derivatives(
+        eq,
+        &posture.bounds,
+        &pattern,
+        &bounds,
+        &posture.largest,
+        &force_derivatives,
+    );
+    let fibres = sensitivity::fibres(model, eq, &pattern);
+    Ok(Peak {
+        target: family.target.clone(),
+        point,
+        posture,
+        pattern,
+        fibres,
+        bounds,
+        force_derivatives,
+        pattern_derivatives,
+    })
+}
