@@ -1,5 +1,6 @@
 //! The all-12 fit of the default model (target: ≤ 2 s wall on one core): the default
-//! fit (the first solver run and its restarts), and the first run alone.
+//! fit (the first solver run and its restarts), and the first run alone; one evaluation of the
+//! objective; and the same for the static method (target: ≤ 2 s for its fit, too).
 
 mod common;
 
@@ -79,5 +80,47 @@ fn one_fit_evaluation_12_exercises(bencher: divan::Bencher) {
             })
             .collect();
         residuals(&m, &exercises, &fitted, &vars).0.norm()
+    });
+}
+
+/// One evaluation of the static method's fit objective: every traced point's force ranges and
+/// largest-force programme, each family's best point's least-effort pattern and derivatives,
+/// and the residuals with their Jacobian (beside `one_fit_evaluation_12_exercises`).
+#[divan::bench(sample_count = 10)]
+fn one_static_fit_evaluation_12_exercises(bencher: divan::Bencher) {
+    use model_tool::fit::objective::variables;
+    use model_tool::fit::{static_objective, statics};
+    let m = common::default_model();
+    let targets = common::garner_shim_targets(&m);
+    let families = statics::families(&m, &targets, false).unwrap();
+    let vars = variables(&m);
+    let fitted = vec![true; families.len()];
+    bencher.bench_local(|| {
+        let peaks = statics::peaks(&m, divan::black_box(&families)).unwrap();
+        static_objective::residuals(&m, &peaks, &fitted, &vars)
+            .0
+            .norm()
+    });
+}
+
+/// The all-12 static fit with the default options (beside `fit_all_12_default`).
+#[divan::bench(sample_count = 1)]
+fn fit_all_12_static_default(bencher: divan::Bencher) {
+    let m = common::default_model();
+    let targets = common::garner_shim_targets(&m);
+    let all: Vec<usize> = (0..targets.len()).collect();
+    let options = Options::default();
+    bencher.bench_local(|| {
+        model_tool::fit::fit_static(
+            &m,
+            divan::black_box(&targets),
+            &all,
+            false,
+            &options,
+            &mut |_| {},
+        )
+        .unwrap()
+        .fitted
+        .total_abs_error_pct()
     });
 }

@@ -267,11 +267,13 @@ fn static_derivatives_equal_differences_of_the_programmes() {
 }
 
 /// `fit --method static` through the binary, a short search: it lowers Σ|error|, writes only
-/// Lom and Lst back, and its JSON says which method it used.
+/// Lom and Lst back, its JSON says which method it used, and its report directory holds the
+/// static method's files with the activations' heat map.
 #[test]
 fn a_static_fit_lowers_the_error_and_changes_only_the_muscle_parameters() {
     let dir = common::test_dir("static_fit");
     let out_model = dir.join("fitted.xml");
+    let report = dir.join("report");
     let out = common::tool(&[
         "fit",
         "models/shoulder_girdle.xml",
@@ -287,10 +289,37 @@ fn a_static_fit_lowers_the_error_and_changes_only_the_muscle_parameters() {
         "json",
         "-o",
         out_model.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
     ]);
     assert!(out.status.success(), "{}", common::stderr(&out));
     let json: serde_json::Value = serde_json::from_str(&common::stdout(&out)).unwrap();
     assert_eq!(json["method"], "static");
+    let files: Vec<String> = {
+        let mut f: Vec<String> = std::fs::read_dir(&report)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        f.sort();
+        f
+    };
+    assert_eq!(
+        files,
+        [
+            "exercises.csv",
+            "fit.json",
+            "fit.txt",
+            "index.html",
+            "poses.csv"
+        ]
+    );
+    let saved: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report.join("fit.json")).unwrap()).unwrap();
+    assert_eq!(saved["total_abs_error_pct"], json["total_abs_error_pct"]);
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    // Two scenarios, each with one shaded cell per muscle and exercise.
+    assert_eq!(html.matches("<h3>Activations</h3>").count(), 2);
+    assert!(html.matches("<td style=\"background:").count() >= 2 * 19 * 12);
     assert_eq!(json["provenance"]["options"]["method"], "static");
     let (initial, fitted) = (
         json["initial_total_abs_error_pct"].as_f64().unwrap(),
@@ -312,4 +341,53 @@ fn a_static_fit_lowers_the_error_and_changes_only_the_muscle_parameters() {
         }
     }
     assert!(changed >= 19, "{changed} lines changed");
+}
+
+/// `report --method static`: one self-contained page, the activations of every muscle at every
+/// exercise shaded from white (passive) to vermillion (full), the contact forces in blue.
+#[test]
+fn the_static_report_shades_the_activations() {
+    let dir = common::test_dir("static_report");
+    let out = common::tool(&[
+        "report",
+        "models/shoulder_girdle.xml",
+        "models/targets/garner_shim_male.csv",
+        "--method",
+        "static",
+        "-o",
+        dir.join("r").to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let names: Vec<String> = std::fs::read_dir(dir.join("r"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["index.html"]);
+    let html = std::fs::read_to_string(dir.join("r/index.html")).unwrap();
+    assert!(!html.contains("http://") && !html.contains("https://") && !html.contains("<script"));
+    // Full activation is vermillion, none white; the levator is fully active in elev_lo.
+    assert!(html.contains("<th>lvs</th><td style=\"background:#d55e00;color:#fff\">1.00</td>"));
+    assert!(html.contains("background:#ffffff;color:#111\">0.00</td>"));
+    assert_eq!(html.matches("<h3>Contact forces (N)</h3>").count(), 1);
+}
+
+/// The default model's all-12 fit by the static method, through the binary with the default
+/// options: its forces, parameters and the fitted and initial models' static tables
+/// (docs/reproduction.md reads them).
+#[test]
+fn the_static_tables_of_the_all_12_fit() {
+    let dir = common::test_dir("static_fit_all_12");
+    let out = common::tool(&[
+        "fit",
+        "models/shoulder_girdle.xml",
+        "models/targets/garner_shim_male.csv",
+        "--method",
+        "static",
+        "-o",
+        dir.join("fitted.xml").to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    common::with_snapshots("", || {
+        insta::assert_snapshot!("fit_default_static", common::stdout(&out));
+    });
 }

@@ -5,8 +5,9 @@ use model_tool::fit::{Options, Progress, write_back};
 use model_tool::format::reference_lengths::{ReferenceLength, read_reference_lengths};
 use model_tool::model::MuscleParameter;
 use model_tool::output::Outputs;
-use model_tool::report::directory::fit_files;
+use model_tool::report::directory::{fit_files, static_fit_files};
 use model_tool::report::fit::{to_json_value, to_tables};
+use model_tool::report::provenance::Provenance;
 use model_tool::report::simulation::pretty;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -172,9 +173,9 @@ pub fn run(args: Args) -> ExitCode {
         }
     };
     let is_static = method == model_tool::format::document::Method::Static;
-    if is_static && (args.rescale.is_some() || args.report.is_some()) {
+    if is_static && args.rescale.is_some() {
         eprintln!(
-            "error: --rescale and --report are not available with the static method yet; run `fit` without them, then `simulate --method static` on the fitted model"
+            "error: --rescale is not available with the static method (its reference lengths are taken at the thesis method's maximal-force postures); fit without it"
         );
         return ExitCode::from(EXIT_USAGE);
     }
@@ -199,19 +200,8 @@ pub fn run(args: Args) -> ExitCode {
             &options,
             &mut report_progress,
         );
-        if let Some(bar) = &bar {
-            bar.finish_and_clear();
-        }
-        let fit = match result {
+        let (fit, provenance) = match finished(result, &bar, &read, &args, &inputs, "static") {
             Ok(f) => f,
-            Err(e) => {
-                read.report(&args.model, &e);
-                return ExitCode::from(1);
-            }
-        };
-        let options = method_options(&fit, targets, args.gravity, "static");
-        let provenance = match super::provenance(options, &inputs) {
-            Ok(p) => p,
             Err(code) => return code,
         };
         let report = match args.format {
@@ -223,6 +213,16 @@ pub fn run(args: Args) -> ExitCode {
             }
         };
         let error = fit.fitted.total_abs_error_pct();
+        let stage_report = |outputs: &mut Outputs| {
+            let Some(dir) = &args.report else {
+                return Ok(());
+            };
+            let files = static_fit_files(&model, &fit, Some(&provenance));
+            outputs.stage_directory(dir, &files).map_err(|e| {
+                eprintln!("error: {e}");
+                ExitCode::from(EXIT_USAGE)
+            })
+        };
         return finish(
             &args,
             &out,
@@ -231,7 +231,7 @@ pub fn run(args: Args) -> ExitCode {
             &fit,
             error,
             report,
-            |_| Ok(()),
+            stage_report,
         );
     }
     let result = model_tool::fit::fit(
@@ -242,19 +242,8 @@ pub fn run(args: Args) -> ExitCode {
         &options,
         &mut report_progress,
     );
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
-    }
-    let fit = match result {
+    let (fit, provenance) = match finished(result, &bar, &read, &args, &inputs, "thesis") {
         Ok(f) => f,
-        Err(e) => {
-            read.report(&args.model, &e);
-            return ExitCode::from(1);
-        }
-    };
-    let options = method_options(&fit, targets, args.gravity, "thesis");
-    let provenance = match super::provenance(options, &inputs) {
-        Ok(p) => p,
         Err(code) => return code,
     };
     let tables = to_tables(&model, &fit);
@@ -289,6 +278,28 @@ pub fn run(args: Args) -> ExitCode {
         report,
         stage_report,
     )
+}
+
+/// A fit's result with its provenance, the progress bar cleared; a failure reported at the
+/// targets' rows.
+fn finished<S>(
+    result: Result<model_tool::fit::Fit<S>, model_tool::simulation::SimulationError>,
+    bar: &Option<indicatif::ProgressBar>,
+    read: &super::simulate::Targets,
+    args: &Args,
+    inputs: &[&Path],
+    method: &str,
+) -> Result<(model_tool::fit::Fit<S>, Provenance), ExitCode> {
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let fit = result.map_err(|e| {
+        read.report(&args.model, &e);
+        ExitCode::from(1)
+    })?;
+    let options = method_options(&fit, &read.targets, args.gravity, method);
+    let provenance = super::provenance(options, inputs)?;
+    Ok((fit, provenance))
 }
 
 /// The end of every fit: an unconverged one says so (and without --allow-unconverged prints

@@ -1,7 +1,9 @@
 use super::EXIT_USAGE;
 use model_tool::report::directory::html_files;
 use model_tool::report::html::Scenario;
+use model_tool::report::static_html::{self, StaticScenario};
 use model_tool::simulation::Simulation;
+use model_tool::static_simulation::StaticSimulation;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -20,6 +22,10 @@ pub struct Args {
     /// Include gravity (as for `simulate`).
     #[arg(long)]
     gravity: bool,
+    /// The exercise method for this run (as for `simulate`): `static` writes the static
+    /// method's `index.html` (activations as a heat map, contact forces).
+    #[arg(long, value_enum)]
+    method: Option<super::simulate::Method>,
 }
 
 pub fn run(args: Args) -> ExitCode {
@@ -34,6 +40,7 @@ pub fn run(args: Args) -> ExitCode {
         models.push(("fitted", f.clone()));
     }
     let mut loaded = Vec::new();
+    let mut statics = Vec::new();
     for (name, path) in &models {
         let (model, _, _) = match super::load(path) {
             Ok(m) => m,
@@ -43,6 +50,23 @@ pub fn run(args: Args) -> ExitCode {
             Ok(t) => t,
             Err(code) => return code,
         };
+        let method = match super::simulate::method_of(&model, &targets.targets, args.method) {
+            Ok(m) => m,
+            Err(e) => {
+                eprintln!("{}: error: {e}", args.targets.display());
+                return ExitCode::from(1);
+            }
+        };
+        if method == model_tool::format::document::Method::Static {
+            match StaticSimulation::run(&model, &targets.targets, args.gravity) {
+                Ok(s) => statics.push((*name, model, s)),
+                Err(e) => {
+                    targets.report(path, &e);
+                    return ExitCode::from(1);
+                }
+            }
+            continue;
+        }
         let simulation = match Simulation::run(&model, &targets.targets, args.gravity) {
             Ok(s) => s,
             Err(e) => {
@@ -52,6 +76,41 @@ pub fn run(args: Args) -> ExitCode {
         };
         loaded.push((*name, model, simulation));
     }
+    if !statics.is_empty() && !loaded.is_empty() {
+        eprintln!(
+            "error: the models' protocols use different methods; choose one for the run with --method"
+        );
+        return ExitCode::from(1);
+    }
+    // The thesis method's provenance stays as it was (its reports unchanged).
+    let options = if statics.is_empty() {
+        serde_json::json!({ "gravity": args.gravity })
+    } else {
+        serde_json::json!({ "gravity": args.gravity, "method": "static" })
+    };
+    let provenance = match super::provenance(options, &inputs) {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
+    if !statics.is_empty() {
+        let scenarios: Vec<StaticScenario> = statics
+            .iter()
+            .map(|(name, model, simulation)| StaticScenario {
+                name,
+                model,
+                simulation,
+            })
+            .collect();
+        let files = vec![(
+            "index.html".to_string(),
+            static_html::index(&scenarios, Some(&provenance)),
+        )];
+        if let Err(e) = outputs.stage_directory(&args.output, &files) {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_USAGE);
+        }
+        return super::commit(outputs, true);
+    }
     let scenarios: Vec<Scenario> = loaded
         .iter()
         .map(|(name, model, simulation)| Scenario {
@@ -60,11 +119,6 @@ pub fn run(args: Args) -> ExitCode {
             simulation,
         })
         .collect();
-    let provenance =
-        match super::provenance(serde_json::json!({ "gravity": args.gravity }), &inputs) {
-            Ok(p) => p,
-            Err(code) => return code,
-        };
     let files = match html_files(&scenarios, Some(&provenance)) {
         Ok(files) => files,
         Err(e) => {

@@ -152,10 +152,7 @@ pub fn fit(
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Fit, SimulationError> {
     let initial = Simulation::run(model, targets, gravity)?;
-    let vars: Vec<Variable> = variables(model)
-        .into_iter()
-        .filter(|v| options.parameters.contains(&v.kind))
-        .collect();
+    let vars = fitted_variables(model, options);
     // The posture families do not depend on the muscle parameters: traced once, each
     // evaluation re-finds the maxima along them. Every target is simulated in the objective
     // (its penalties watch them all); only the fitted ones have force residuals.
@@ -178,35 +175,22 @@ pub fn fit(
         }
     };
     let first = values(&work, &vars);
-    // The first evaluation that failed: when no evaluation succeeds, the fit fails with it.
-    let mut first_error: Option<SimulationError> = None;
     let (outcome, runs) = search(
         &first,
         &vars,
         options,
         &mut |x| {
             set(&mut work, &vars, x);
-            let exercises = match evaluate(&work, &families, &ranges, gravity) {
-                Ok(e) => e,
-                Err(e) => {
-                    first_error.get_or_insert(e);
-                    return None;
-                }
-            };
+            let exercises = evaluate(&work, &families, &ranges, gravity)?;
             let (r, j) = residuals(&work, &exercises, &in_fit, &vars);
             let error = fitted
                 .iter()
                 .map(|&i| crate::simulation::error_pct(&exercises[i]).abs())
                 .sum();
-            Some((r, j, error))
+            Ok((r, j, error))
         },
         progress,
-    );
-    if !outcome.cost.is_finite()
-        && let Some(e) = first_error
-    {
-        return Err(e);
-    }
+    )?;
     set(&mut work, &vars, &outcome.x);
     let simulated = Simulation::run(&work, targets, gravity)?;
     Ok(Fit {
@@ -222,19 +206,30 @@ pub fn fit(
     })
 }
 
+/// The variables of the parameter kinds `options` fits, of every muscle.
+fn fitted_variables(model: &Model, options: &Options) -> Vec<Variable> {
+    variables(model)
+        .into_iter()
+        .filter(|v| options.parameters.contains(&v.kind))
+        .collect()
+}
+
 /// One evaluation of a fit's objective: residuals, Jacobian and Σ|error %| over the fitted
-/// exercises; none where the model cannot be simulated.
-type Evaluation = Option<(DVector<f64>, DMatrix<f64>, f64)>;
+/// exercises, or why the model cannot be simulated there.
+type Evaluation = Result<(DVector<f64>, DMatrix<f64>, f64), SimulationError>;
 
 /// The runs of a fit from `first` (docs/method.md §7): the first run, the kicked restarts, and
-/// the polish when the best run stopped on its iteration limit. The best outcome and every run's.
+/// the polish when the best run stopped on its iteration limit. The best outcome and every
+/// run's; a point where the model cannot be simulated is a failed step, and when no evaluation
+/// succeeds the fit fails with the first one's error.
 fn search(
     first: &[f64],
     vars: &[Variable],
     options: &Options,
     evaluate: &mut dyn FnMut(&[f64]) -> Evaluation,
     progress: &mut dyn FnMut(Progress),
-) -> (Outcome, Vec<Outcome>) {
+) -> Result<(Outcome, Vec<Outcome>), SimulationError> {
+    let mut first_error: Option<SimulationError> = None;
     let (lo, hi): (Vec<f64>, Vec<f64>) = vars.iter().map(|v| (v.min, v.max)).unzip();
     let runs_total = 1 + options.restarts;
     let mut best: Option<Outcome> = None;
@@ -244,7 +239,13 @@ fn search(
     let mut solve = |start: &[f64], solver: Settings, run: usize, best_cost: f64| {
         let mut run_best = f64::INFINITY;
         minimize(start, &lo, &hi, solver, |x| {
-            let (r, j, error) = evaluate(x)?;
+            let (r, j, error) = match evaluate(x) {
+                Ok(e) => e,
+                Err(e) => {
+                    first_error.get_or_insert(e);
+                    return None;
+                }
+            };
             let cost = 0.5 * r.norm_squared();
             if cost < run_best.min(best_cost) {
                 best_error = error;
@@ -292,7 +293,13 @@ fn search(
         runs.push(outcome.clone());
         best = Some(outcome);
     }
-    (best.expect("at least one run"), runs)
+    let best = best.expect("at least one run");
+    if !best.cost.is_finite()
+        && let Some(e) = first_error
+    {
+        return Err(e);
+    }
+    Ok((best, runs))
 }
 
 /// The fit under the static method: the same objective's shape and solver, each exercise's
@@ -307,28 +314,18 @@ pub fn fit_static(
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Fit<StaticSimulation>, SimulationError> {
     let initial = StaticSimulation::run(model, targets, gravity)?;
-    let vars: Vec<Variable> = variables(model)
-        .into_iter()
-        .filter(|v| options.parameters.contains(&v.kind))
-        .collect();
+    let vars = fitted_variables(model, options);
     let families = statics::families(model, targets, gravity)?;
     let in_fit: Vec<bool> = (0..targets.len()).map(|i| fitted.contains(&i)).collect();
     let mut work = model.clone();
     let first = values(&work, &vars);
-    let mut first_error: Option<SimulationError> = None;
     let (outcome, runs) = search(
         &first,
         &vars,
         options,
         &mut |x| {
             set(&mut work, &vars, x);
-            let peaks = match statics::peaks(&work, &families) {
-                Ok(p) => p,
-                Err(e) => {
-                    first_error.get_or_insert(e);
-                    return None;
-                }
-            };
+            let peaks = statics::peaks(&work, &families)?;
             let (r, j) = static_objective::residuals(&work, &peaks, &in_fit, &vars);
             let error = fitted
                 .iter()
@@ -337,15 +334,10 @@ pub fn fit_static(
                     ((p.posture.largest.force - p.target.force) / p.target.force * 100.0).abs()
                 })
                 .sum();
-            Some((r, j, error))
+            Ok((r, j, error))
         },
         progress,
-    );
-    if !outcome.cost.is_finite()
-        && let Some(e) = first_error
-    {
-        return Err(e);
-    }
+    )?;
     set(&mut work, &vars, &outcome.x);
     let simulated = StaticSimulation::run(&work, targets, gravity)?;
     Ok(Fit {

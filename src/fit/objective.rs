@@ -51,7 +51,7 @@ pub const MEAN_SMOOTHING: f64 = 0.01;
 /// inside). Several muscles' means sit on their band's edge at the optimum; with the exact
 /// hinge the solver's steps crossed and re-crossed it (the row vanishing on one side), and the
 /// fit crawled for thousands of iterations; rounded, every seed tried converges in 500–800.
-pub(crate) fn smooth_hinge(e: f64, eps: f64) -> (f64, f64) {
+fn smooth_hinge(e: f64, eps: f64) -> (f64, f64) {
     let root = (e * e + eps * eps).sqrt();
     (0.5 * (e + root), 0.5 * (1.0 + e / root))
 }
@@ -179,7 +179,7 @@ type Peak<'a> = (
 );
 
 /// A residual row: its value and its derivative per variable.
-type Row = (f64, Vec<f64>);
+pub(crate) type Row = (f64, Vec<f64>);
 
 /// Which parameter a variable is.
 /// The gradient's entry for a parameter: (∂F/∂p, ∂l̃/∂p).
@@ -377,24 +377,42 @@ pub fn residuals(
             passive_rows(variables, at, own, slide, &peak, &mut penalty_rows);
         }
     }
-    let mut mean_rows: Vec<Row> = Vec::with_capacity(muscles);
+    assemble(
+        force_rows,
+        penalty_rows,
+        &mean,
+        &mean_derivative,
+        variables.len(),
+    )
+}
+
+/// Each muscle's two mean-band rows (a smooth hinge of the outward excess of its mean fibre
+/// length `mean`, whose derivatives are `mean_derivative`), then every row stacked: the force
+/// rows first, the penalty rows that are active, the mean rows; residuals and Jacobian.
+pub(crate) fn assemble(
+    force_rows: Vec<Row>,
+    penalty_rows: Vec<Row>,
+    mean: &[f64],
+    mean_derivative: &DMatrix<f64>,
+    variables: usize,
+) -> (DVector<f64>, DMatrix<f64>) {
+    let mut mean_rows: Vec<Row> = Vec::with_capacity(2 * mean.len());
     for (i, &l) in mean.iter().enumerate() {
-        // Each side of the band a smooth hinge of the outward excess e (sign: dl̄/de).
+        // Each side of the band (sign: dl̄/de).
         for (e, sign) in [(FREE_MEAN_FIBRE.0 - l, -1.0), (l - FREE_MEAN_FIBRE.1, 1.0)] {
             let (h, dh) = smooth_hinge(e, MEAN_SMOOTHING);
-            let row = (0..variables.len())
+            let row = (0..variables)
                 .map(|c| MEAN_PENALTY * dh * sign * mean_derivative[(i, c)])
                 .collect();
             mean_rows.push((MEAN_PENALTY * h, row));
         }
     }
-    // Force rows first, then the penalty rows that are active, then the mean rows.
     let all: Vec<Row> = force_rows
         .into_iter()
         .chain(penalty_rows)
         .chain(mean_rows)
         .collect();
     let r = DVector::from_iterator(all.len(), all.iter().map(|(r, _)| *r));
-    let j = DMatrix::from_fn(all.len(), variables.len(), |row, c| all[row].1[c]);
+    let j = DMatrix::from_fn(all.len(), variables, |row, c| all[row].1[c]);
     (r, j)
 }

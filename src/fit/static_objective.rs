@@ -2,7 +2,8 @@
 //! (`objective.rs`) with the static method's forces.
 //!
 //! Over every exercise simulated, at its peak (`statics.rs`):
-//! - √w_e·(F*_e − T_e)/T_e for each fitted exercise (zero for the others);
+//! - √w_e·(F*_e − T_e)/T_e for each fitted exercise (zero for the others), F*_e the largest
+//!   static force over the family's traced points;
 //! - per muscle, PENALTY·max(0, l̃ − 1.5), and for an active muscle also
 //!   PENALTY·ramp(u)·min(0, l̃ − 0.5), l̃ the fibre at the least-effort pattern's force and u the
 //!   muscle's share of its force range (the ramp from 0.01 to 0.05 as for the thesis method's
@@ -17,8 +18,8 @@
 //! muscle's own ∂l̃/∂p. tests/gradient.rs checks them against central differences.
 
 use super::objective::{
-    FREE_FIBRE, FREE_MEAN_FIBRE, FREE_PASSIVE_SHARE, MEAN_PENALTY, MEAN_SMOOTHING, PASSIVE_PENALTY,
-    PENALTY, Variable, active_weight, smooth_hinge,
+    FREE_FIBRE, FREE_PASSIVE_SHARE, PASSIVE_PENALTY, PENALTY, Row, Variable, active_weight,
+    assemble,
 };
 use super::statics::Peak;
 use crate::model::{Model, MuscleParameter};
@@ -32,8 +33,6 @@ pub const ACTIVE_SHARE: f64 = 0.05;
 fn parameter(v: &Variable) -> usize {
     2 * v.muscle + usize::from(v.kind == MuscleParameter::TendonSlackLength)
 }
-
-type Row = (f64, Vec<f64>);
 
 /// Residuals and Jacobian at the `peaks` of `model`; only the exercises marked in `fitted` have
 /// a force residual.
@@ -145,22 +144,5 @@ pub fn residuals(
             }
         }
     }
-    let mut mean_rows: Vec<Row> = Vec::with_capacity(2 * muscles);
-    for (i, &l) in mean.iter().enumerate() {
-        for (e, sign) in [(FREE_MEAN_FIBRE.0 - l, -1.0), (l - FREE_MEAN_FIBRE.1, 1.0)] {
-            let (h, dh) = smooth_hinge(e, MEAN_SMOOTHING);
-            let row = (0..nv)
-                .map(|c| MEAN_PENALTY * dh * sign * mean_derivative[(i, c)])
-                .collect();
-            mean_rows.push((MEAN_PENALTY * h, row));
-        }
-    }
-    let all: Vec<Row> = force_rows
-        .into_iter()
-        .chain(penalty_rows)
-        .chain(mean_rows)
-        .collect();
-    let r = DVector::from_iterator(all.len(), all.iter().map(|(r, _)| *r));
-    let j = DMatrix::from_fn(all.len(), nv, |row, c| all[row].1[c]);
-    (r, j)
+    assemble(force_rows, penalty_rows, &mean, &mean_derivative, nv)
 }

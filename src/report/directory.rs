@@ -4,8 +4,10 @@
 use super::figures::FigureError;
 use super::html::{Scenario, report};
 use super::provenance::Provenance;
+use super::static_html::StaticScenario;
 use crate::fit::Fit;
 use crate::model::Model;
+use crate::static_simulation::StaticSimulation;
 
 /// (file name, contents) of the HTML report of `scenarios`: the SVG figures, then `index.html`.
 pub fn html_files(
@@ -65,4 +67,48 @@ pub fn fit_files(
     ];
     files.extend(html_files(&scenarios, provenance)?);
     Ok(files)
+}
+
+/// The files of a static-method fit's report directory: as `fit_files`, with the static
+/// method's tables, JSON, exercises and postures, and its `index.html` (docs/report.md).
+pub fn static_fit_files(
+    initial: &Model,
+    fit: &Fit<StaticSimulation>,
+    provenance: Option<&Provenance>,
+) -> Vec<(String, String)> {
+    let scenarios = [
+        StaticScenario {
+            name: "initial",
+            model: initial,
+            simulation: &fit.initial,
+        },
+        StaticScenario {
+            name: "fitted",
+            model: &fit.model,
+            simulation: &fit.fitted,
+        },
+    ];
+    let mut json = super::static_fit::to_json_value(initial, fit);
+    if let Some(p) = provenance {
+        p.add_to(&mut json);
+    }
+    vec![
+        (
+            "fit.txt".to_string(),
+            super::static_fit::to_tables(initial, fit),
+        ),
+        ("fit.json".to_string(), super::simulation::pretty(&json)),
+        (
+            "exercises.csv".to_string(),
+            super::statics::to_csv(&fit.model, &fit.fitted),
+        ),
+        (
+            "poses.csv".to_string(),
+            super::statics::to_poses_csv(&fit.model, &fit.fitted),
+        ),
+        (
+            "index.html".to_string(),
+            super::static_html::index(&scenarios, provenance),
+        ),
+    ]
 }

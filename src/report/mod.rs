@@ -8,4 +8,5 @@ pub mod html;
 pub mod provenance;
 pub mod simulation;
 pub mod static_fit;
+pub mod static_html;
 pub mod statics;

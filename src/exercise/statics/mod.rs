@@ -43,6 +43,21 @@ impl StaticPosture {
         q: &[f64],
         equilibrium: Equilibrium,
     ) -> Result<StaticPosture, StaticError> {
+        let bounds = Bounds::at(model, &equilibrium)?;
+        let largest = programme::largest(&equilibrium, &bounds).map_err(StaticError::Programme)?;
+        Ok(StaticPosture {
+            q: q.to_vec(),
+            equilibrium,
+            bounds,
+            largest,
+        })
+    }
+}
+
+impl Bounds {
+    /// Each muscle's passive and full force at the lengths of `equilibrium` with `model`'s
+    /// parameters.
+    pub fn at(model: &Model, equilibrium: &Equilibrium) -> Result<Bounds, StaticError> {
         let mut bounds = Bounds {
             passive: Vec::with_capacity(model.muscles.len()),
             active: Vec::with_capacity(model.muscles.len()),
@@ -67,13 +82,7 @@ impl StaticPosture {
             bounds.passive.push(passive);
             bounds.active.push(active.max(passive));
         }
-        let largest = programme::largest(&equilibrium, &bounds).map_err(StaticError::Programme)?;
-        Ok(StaticPosture {
-            q: q.to_vec(),
-            equilibrium,
-            bounds,
-            largest,
-        })
+        Ok(bounds)
     }
 }
 

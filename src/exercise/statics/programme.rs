@@ -185,9 +185,10 @@ fn solve(p: &CscMatrix<f64>, q: &[f64], r: &Rows) -> Result<(Vec<f64>, Vec<f64>)
 pub fn largest(eq: &Equilibrium, bounds: &Bounds) -> Result<Largest, ProgrammeError> {
     let r = rows(eq, bounds, 0.0);
     let (m, e) = (r.muscles, eq.free.len());
-    let n = m + r.contacts + 1;
+    let f = m + r.contacts;
+    let n = r.a.n;
     let mut q = vec![0.0; n];
-    q[n - 1] = -1.0;
+    q[f] = -1.0;
     let (x, z) = solve(&CscMatrix::zeros((n, n)), &q, &r)?;
     // The envelope: F* = −(optimal value), and the value moves by −z_q per unit of b_q and by
     // z_q·x_j per unit of a_qj. With F_m = P_m + (A_m − P_m)·u_m, b holding −Σ P_m·r_m and a the
@@ -207,7 +208,7 @@ pub fn largest(eq: &Equilibrium, bounds: &Bounds) -> Result<Largest, ProgrammeEr
         })
         .unzip();
     Ok(Largest {
-        force: x[n - 1],
+        force: x[f],
         per_active,
         per_passive,
     })

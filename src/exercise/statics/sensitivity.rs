@@ -83,6 +83,10 @@ fn of(d: &ForceDerivatives, kind: usize) -> f64 {
 
 /// The minimum-norm solution of `a`·x = `b`.
 fn least_norm(a: DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    if a.is_empty() {
+        // No unknowns (nothing free): nalgebra's SVD refuses an empty matrix.
+        return DMatrix::zeros(a.ncols(), b.ncols());
+    }
     let svd = a.svd(true, true);
     let tol = RANK * svd.singular_values.max();
     svd.solve(b, tol)
