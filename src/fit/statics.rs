@@ -11,7 +11,7 @@
 //! restarts get past them (docs/fit.md has the figures, and the refined forces' difference).
 
 use crate::exercise::statics::equilibrium::Equilibrium;
-use crate::exercise::statics::programme::{self, Pattern};
+use crate::exercise::statics::programme::{self, Bounds, Largest, Pattern};
 use crate::exercise::statics::sensitivity::{self, BoundDerivatives};
 use crate::exercise::statics::{StaticError, StaticPosture};
 use crate::exercise::{ExerciseError, Simulator};
@@ -98,17 +98,23 @@ fn peak(model: &Model, family: &StaticFamily) -> Result<Peak, SimulationError> {
             reason,
         })
     };
-    let mut best: Option<(usize, StaticPosture)> = None;
+    // Each point's force ranges and largest force, its equilibrium borrowed; the best point's
+    // programme is built once, after the scan.
+    let mut best: Option<(usize, &Equilibrium, Bounds, Largest)> = None;
     let mut first_error: Option<StaticError> = None;
     for (k, eq) in family.points.iter().enumerate() {
         let Some(eq) = eq else { continue };
-        match StaticPosture::solve(model, &family.postures[k], eq.clone()) {
-            Ok(s) => {
+        let solved = Bounds::at(model, eq).and_then(|bounds| {
+            let largest = programme::largest(eq, &bounds).map_err(StaticError::Programme)?;
+            Ok((bounds, largest))
+        });
+        match solved {
+            Ok((bounds, largest)) => {
                 if best
                     .as_ref()
-                    .is_none_or(|(_, b)| s.largest.force > b.largest.force)
+                    .is_none_or(|(_, _, _, b)| largest.force > b.force)
                 {
-                    best = Some((k, s));
+                    best = Some((k, eq, bounds, largest));
                 }
             }
             Err(e) => {
@@ -116,6 +122,17 @@ fn peak(model: &Model, family: &StaticFamily) -> Result<Peak, SimulationError> {
             }
         }
     }
+    let best = best.map(|(k, eq, bounds, largest)| {
+        (
+            k,
+            StaticPosture {
+                q: family.postures[k].clone(),
+                equilibrium: eq.clone(),
+                bounds,
+                largest,
+            },
+        )
+    });
     let Some((point, posture)) = best else {
         return Err(failed(first_error.map_or_else(
             || "no traced posture of the family has a static equilibrium".to_string(),
