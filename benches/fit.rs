@@ -96,7 +96,12 @@ fn one_static_fit_evaluation_12_exercises(bencher: divan::Bencher) {
     let vars = variables(&m);
     let fitted = vec![true; families.len()];
     bencher.bench_local(|| {
-        let peaks = statics::peaks(&m, divan::black_box(&families)).unwrap();
+        let peaks = statics::peaks(
+            &m,
+            divan::black_box(&families),
+            &mut statics::Hints::new(&families),
+        )
+        .unwrap();
         static_objective::residuals(&m, &peaks, &fitted, &vars)
             .0
             .norm()

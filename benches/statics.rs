@@ -1,7 +1,7 @@
 //! The static method's largest-force LP (docs/method.md §8) at every traced posture of the
-//! default model's 12 families (the scan `simulate --method static` does), by the solver the
-//! method uses (Clarabel, interior point) and by a simplex (microlp), on the same equilibria.
-//! Each returns F* per posture; `main` first checks the two agree.
+//! default model's 12 families (every programme the scan of `simulate --method static` may
+//! solve), by the method's own dense simplex and by microlp (a general sparse simplex), on the
+//! same equilibria. Each returns F* per posture; `main` first checks the two agree.
 
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
 use model_tool::exercise::Simulator;
@@ -28,7 +28,7 @@ fn postures() -> Vec<StaticPosture> {
 }
 
 /// F* by microlp: the same variables, bounds and rows as `programme::largest`.
-fn simplex(s: &StaticPosture) -> Option<f64> {
+fn microlp_force(s: &StaticPosture) -> Option<f64> {
     let eq = &s.equilibrium;
     let c = &eq.columns;
     let mut p = Problem::new(OptimizationDirection::Maximize);
@@ -47,6 +47,9 @@ fn simplex(s: &StaticPosture) -> Option<f64> {
             .chain(contacts.iter().zip(&c.contacts).map(|(&v, r)| (v, r[q])))
             .collect();
         row.push((force, c.apparatus[q]));
+        // microlp refuses rows whose coefficients span more than about 1e6 (moment arms of
+        // 1e-17 m, rounding of zero).
+        row.retain(|(_, r)| r.abs() > 1e-12);
         p.add_constraint(row.as_slice(), ComparisonOp::Eq, -c.gravity[q]);
     }
     match p.solve().ok()? {
@@ -59,18 +62,21 @@ fn main() {
     let all = postures();
     let mut worst = 0.0f64;
     for s in &all {
-        let (a, b) = (s.largest.force, simplex(s).expect("the simplex solves it"));
+        let (a, b) = (
+            s.largest.force,
+            microlp_force(s).expect("microlp solves it"),
+        );
         worst = worst.max((a - b).abs() / a.abs().max(1.0));
     }
     println!(
-        "{} postures; Clarabel and microlp agree on F* to {worst:.1e} relative",
+        "{} postures; the simplex and microlp agree on F* to {worst:.1e} relative",
         all.len()
     );
     divan::main();
 }
 
 #[divan::bench(sample_count = 10)]
-fn largest_force_clarabel(bencher: divan::Bencher) {
+fn largest_force_simplex(bencher: divan::Bencher) {
     let all = postures();
     bencher.bench_local(|| {
         all.iter()
@@ -82,5 +88,5 @@ fn largest_force_clarabel(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 10)]
 fn largest_force_microlp(bencher: divan::Bencher) {
     let all = postures();
-    bencher.bench_local(|| all.iter().map(|s| simplex(s).unwrap()).sum::<f64>());
+    bencher.bench_local(|| all.iter().map(|s| microlp_force(s).unwrap()).sum::<f64>());
 }

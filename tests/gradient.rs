@@ -269,7 +269,7 @@ fn the_static_fit_residuals_jacobian_equals_central_differences() {
     let mut work = m.clone();
     let mut evaluate = |x: &[f64]| {
         set(&mut work, &vars, x);
-        let peaks = statics::peaks(&work, &families).unwrap();
+        let peaks = statics::peaks(&work, &families, &mut statics::Hints::new(&families)).unwrap();
         let points: Vec<usize> = peaks.iter().map(|p| p.point).collect();
         let (r, j) = static_objective::residuals(&work, &peaks, &fitted, &vars);
         (r, j, points)

@@ -235,16 +235,13 @@ fn static_derivatives_equal_differences_of_the_programmes() {
                 2.0 * d(0.5 * h) - d(h)
             };
             let (forward, backward) = (one_sided(1.0), one_sided(-1.0));
-            // The differences' own noise: F* is solved to about 2e-9 of itself, and the
-            // extrapolated differences weigh it by 5/h.
-            let tol = 1e-5 * scale + 1e-8 * centre / h;
+            // The differences' own noise: the vertex's F* is exact to about 1e-12 of itself, and
+            // the extrapolated differences weigh it by 5/h.
+            let tol = 1e-5 * scale + 1e-11 * centre / h;
 
             let name = format!("{} {} p{p}", r.exercise(), m.muscles[p / 2].name);
             if (forward - backward).abs() <= tol {
                 smooth += 1;
-                if std::env::var("DEBUG_DERIV").is_ok() {
-                    continue;
-                }
                 assert!(
                     (d - 0.5 * (forward + backward)).abs() <= tol,
                     "{name}: dF*/dp {d} against {forward} / {backward}"
@@ -264,6 +261,125 @@ fn static_derivatives_equal_differences_of_the_programmes() {
         smooth + kinks == 12 * 38 && smooth >= 300,
         "{smooth} smooth"
     );
+}
+
+/// Every traced posture's largest-force programme of the 12 families, with the default model's
+/// parameters and with every Lom and Lst moved by up to ±15 %: the simplex's F* equals a second
+/// solver's (microlp, an independent simplex) to 1e-10 relative (measured 1.3e-12), and its
+/// multipliers' weak-duality bound (`bound.rs`) equals F* (strong duality) to 1e-10 (1.5e-13).
+#[test]
+fn the_largest_force_is_an_optimal_vertex_at_every_traced_posture() {
+    use microlp::{ComparisonOp, OptimizationDirection, Problem};
+    use model_tool::exercise::statics::{bound, programme};
+    use model_tool::fit::statics;
+    let m = model_file("models/shoulder_girdle.xml");
+    let targets = garner_shim_targets(&m);
+    let families = statics::families(&m, &targets, false).unwrap();
+    let mut rng = common::Rng::new(11);
+    let (mut solved, mut worst, mut worst_dual) = (0, 0.0f64, 0.0f64);
+    for moved in [false, true] {
+        let mut model = m.clone();
+        if moved {
+            for muscle in &mut model.muscles {
+                muscle.optimal_fiber_length.value *= 1.0 + rng.range(-0.15, 0.15);
+                muscle.tendon_slack_length.value *= 1.0 + rng.range(-0.15, 0.15);
+            }
+        }
+        for eq in families.iter().flat_map(|f| f.points.iter().flatten()) {
+            let bounds = programme::Bounds::at(&model, eq).unwrap();
+            let Ok(largest) = programme::largest(eq, &bounds) else {
+                continue;
+            };
+            let c = &eq.columns;
+            let mut p = Problem::new(OptimizationDirection::Maximize);
+            let muscles: Vec<_> = (0..c.muscles.len())
+                .map(|i| p.add_var(0.0, (bounds.passive[i], bounds.active[i])))
+                .collect();
+            let contacts: Vec<_> = (0..c.contacts.len())
+                .map(|_| p.add_var(0.0, (0.0, f64::INFINITY)))
+                .collect();
+            let force = p.add_var(1.0, (0.0, f64::INFINITY));
+            for &q in &eq.free {
+                let mut row: Vec<_> = muscles
+                    .iter()
+                    .zip(&c.muscles)
+                    .map(|(&v, r)| (v, r[q]))
+                    .chain(contacts.iter().zip(&c.contacts).map(|(&v, r)| (v, r[q])))
+                    .collect();
+                row.push((force, c.apparatus[q]));
+                // microlp refuses rows whose coefficients span more than about 1e6; moment arms
+                // below 1 pm (rounding of zero, 1e-17 m) change F* by under 1e-9 N.
+                row.retain(|(_, r)| r.abs() > 1e-12);
+                p.add_constraint(row.as_slice(), ComparisonOp::Eq, -c.gravity[q]);
+            }
+            let other = match p.solve().unwrap() {
+                microlp::SolveOutcome::Solution(sol) => sol[force],
+                microlp::SolveOutcome::Interrupted(_) => unreachable!(),
+            };
+            let scale = largest.force.abs().max(1.0);
+            worst = worst.max((largest.force - other).abs() / scale);
+            let dual = bound::upper_bound(eq, &bounds, &largest.multipliers).unwrap();
+            worst_dual = worst_dual.max((dual - largest.force).abs() / scale);
+            solved += 1;
+        }
+    }
+    eprintln!(
+        "{solved} programmes: microlp within {worst:.1e}, the dual bound within {worst_dual:.1e}"
+    );
+    assert!(solved > 1500, "{solved} programmes");
+    assert!(
+        worst <= 1e-10,
+        "F* differs from microlp's by {worst:e} relative"
+    );
+    assert!(
+        worst_dual <= 1e-10,
+        "the dual bound differs from F* by {worst_dual:e}"
+    );
+}
+
+/// The pruned scan (`bound.rs`) finds the same best point and bit-identical F* as solving every
+/// traced point, over a sequence of parameter sets that carry the multipliers from one to the
+/// next as the fit does, and solves fewer programmes (1770 of 5233).
+#[test]
+fn the_pruned_scan_equals_the_full_scan() {
+    use model_tool::exercise::statics::{bound, programme};
+    use model_tool::fit::statics;
+    let m = model_file("models/shoulder_girdle.xml");
+    let targets = garner_shim_targets(&m);
+    let families = statics::families(&m, &targets, false).unwrap();
+    let mut hints: Vec<Vec<Option<Vec<f64>>>> = families
+        .iter()
+        .map(|f| vec![None; f.points.len()])
+        .collect();
+    let mut rng = common::Rng::new(5);
+    let mut model = m.clone();
+    let (mut pruned, mut full) = (0, 0);
+    for _ in 0..6 {
+        for (f, h) in families.iter().zip(&mut hints) {
+            let points: Vec<_> = f.points.iter().map(Option::as_ref).collect();
+            let scan = bound::scan(&model, &points, h);
+            let mut best: Option<(usize, f64)> = None;
+            for (k, eq) in points.iter().enumerate() {
+                let Some(eq) = eq else { continue };
+                let bounds = programme::Bounds::at(&model, eq).unwrap();
+                if let Ok(l) = programme::largest(eq, &bounds) {
+                    full += 1;
+                    if best.is_none_or(|(_, b)| l.force > b) {
+                        best = Some((k, l.force));
+                    }
+                }
+            }
+            let got = scan.best.map(|b| (b.point, b.largest.force));
+            assert_eq!(got, best, "{}", f.target.exercise);
+            pruned += scan.solved;
+        }
+        for muscle in &mut model.muscles {
+            muscle.optimal_fiber_length.value *= 1.0 + rng.range(-0.03, 0.03);
+            muscle.tendon_slack_length.value *= 1.0 + rng.range(-0.03, 0.03);
+        }
+    }
+    eprintln!("{pruned} programmes solved of {full}");
+    assert!(pruned < full / 2, "{pruned} of {full}");
 }
 
 /// `fit --method static` through the binary, a short search: it lowers Σ|error|, writes only

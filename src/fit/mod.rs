@@ -316,6 +316,7 @@ pub fn fit_static(
     let initial = StaticSimulation::run(model, targets, gravity)?;
     let vars = fitted_variables(model, options);
     let families = statics::families(model, targets, gravity)?;
+    let mut hints = statics::Hints::new(&families);
     let in_fit: Vec<bool> = (0..targets.len()).map(|i| fitted.contains(&i)).collect();
     let mut work = model.clone();
     let first = values(&work, &vars);
@@ -325,7 +326,7 @@ pub fn fit_static(
         options,
         &mut |x| {
             set(&mut work, &vars, x);
-            let peaks = statics::peaks(&work, &families)?;
+            let peaks = statics::peaks(&work, &families, &mut hints)?;
             let (r, j) = static_objective::residuals(&work, &peaks, &in_fit, &vars);
             let error = fitted
                 .iter()

@@ -10,10 +10,11 @@
 //! parameters). The maximum over points has kinks only where the best point changes; the
 //! restarts get past them (docs/fit.md has the figures, and the refined forces' difference).
 
+use crate::exercise::statics::StaticPosture;
+use crate::exercise::statics::bound;
 use crate::exercise::statics::equilibrium::Equilibrium;
-use crate::exercise::statics::programme::{self, Bounds, Largest, Pattern};
+use crate::exercise::statics::programme::{self, Pattern};
 use crate::exercise::statics::sensitivity::{self, BoundDerivatives};
-use crate::exercise::statics::{StaticError, StaticPosture};
 use crate::exercise::{ExerciseError, Simulator};
 use crate::format::targets::Target;
 use crate::model::Model;
@@ -85,12 +86,42 @@ impl Peak {
     }
 }
 
-/// Every family's peak with `model`'s parameters.
-pub fn peaks(model: &Model, families: &[StaticFamily]) -> Result<Vec<Peak>, SimulationError> {
-    families.iter().map(|f| peak(model, f)).collect()
+/// Per family and traced point, the multipliers of its last solved programme: they bound the
+/// point's force under new parameters, so a scan solves only the points that can be best
+/// (`bound.rs`).
+#[derive(Clone, Debug)]
+pub struct Hints(Vec<Vec<Option<Vec<f64>>>>);
+
+impl Hints {
+    /// No multipliers yet for any point of `families`.
+    pub fn new(families: &[StaticFamily]) -> Hints {
+        Hints(
+            families
+                .iter()
+                .map(|f| vec![None; f.points.len()])
+                .collect(),
+        )
+    }
 }
 
-fn peak(model: &Model, family: &StaticFamily) -> Result<Peak, SimulationError> {
+/// Every family's peak with `model`'s parameters, `hints` kept for the next call.
+pub fn peaks(
+    model: &Model,
+    families: &[StaticFamily],
+    hints: &mut Hints,
+) -> Result<Vec<Peak>, SimulationError> {
+    families
+        .iter()
+        .zip(&mut hints.0)
+        .map(|(f, h)| peak(model, f, h))
+        .collect()
+}
+
+fn peak(
+    model: &Model,
+    family: &StaticFamily,
+    hints: &mut [Option<Vec<f64>>],
+) -> Result<Peak, SimulationError> {
     let exercise = &family.target.exercise;
     let failed = |reason: String| {
         SimulationError::Exercise(ExerciseError::Static {
@@ -98,41 +129,21 @@ fn peak(model: &Model, family: &StaticFamily) -> Result<Peak, SimulationError> {
             reason,
         })
     };
-    // Each point's force ranges and largest force, its equilibrium borrowed; the best point's
-    // programme is built once, after the scan.
-    let mut best: Option<(usize, &Equilibrium, Bounds, Largest)> = None;
-    let mut first_error: Option<StaticError> = None;
-    for (k, eq) in family.points.iter().enumerate() {
-        let Some(eq) = eq else { continue };
-        let solved = Bounds::at(model, eq).and_then(|bounds| {
-            let largest = programme::largest(eq, &bounds).map_err(StaticError::Programme)?;
-            Ok((bounds, largest))
-        });
-        match solved {
-            Ok((bounds, largest)) => {
-                if best
-                    .as_ref()
-                    .is_none_or(|(_, _, _, b)| largest.force > b.force)
-                {
-                    best = Some((k, eq, bounds, largest));
-                }
-            }
-            Err(e) => {
-                first_error.get_or_insert(e);
-            }
-        }
-    }
-    let best = best.map(|(k, eq, bounds, largest)| {
+    // The equilibria are borrowed for the scan; the best point's programme is built once.
+    let points: Vec<Option<&Equilibrium>> = family.points.iter().map(Option::as_ref).collect();
+    let scan = bound::scan(model, &points, hints);
+    let best = scan.best.map(|b| {
         (
-            k,
+            b.point,
             StaticPosture {
-                q: family.postures[k].clone(),
-                equilibrium: eq.clone(),
-                bounds,
-                largest,
+                q: family.postures[b.point].clone(),
+                equilibrium: points[b.point].expect("a solved point").clone(),
+                bounds: b.bounds,
+                largest: b.largest,
             },
         )
     });
+    let first_error = scan.first_error;
     let Some((point, posture)) = best else {
         return Err(failed(first_error.map_or_else(
             || "no traced posture of the family has a static equilibrium".to_string(),

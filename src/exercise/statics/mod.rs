@@ -6,9 +6,11 @@
 //!
 //! Nothing here depends on the bodies' inertia: the girdle is at rest.
 
+pub mod bound;
 pub mod equilibrium;
 pub mod programme;
 pub mod sensitivity;
+pub mod simplex;
 
 use super::posture::Posture;
 use super::{ExerciseError, Family, GeometryError, Simulator};
@@ -155,25 +157,32 @@ impl Simulator<'_> {
         let protocol = family.protocol;
         let posture = self.posture(target, protocol, Some(family.coordinate))?;
         let at = |q: &[f64]| self.static_posture(protocol, stabilised, q).ok();
-        let scanned: Vec<Option<StaticPosture>> =
-            family.trace.points.iter().map(|p| at(&p.q)).collect();
-        let force = |k: usize| scanned[k].as_ref().map(|s| s.largest.force);
-        let Some(best) = (0..scanned.len()).filter(|&k| force(k).is_some()).fold(
-            None,
-            |best: Option<usize>, k| match best {
-                Some(b) if force(b) >= force(k) => Some(b),
-                _ => Some(k),
-            },
-        ) else {
+        // The scan solves only the points whose bound can beat the best (`bound.rs`): the same
+        // best point as solving every one.
+        let equilibria: Vec<Option<Equilibrium>> = family
+            .trace
+            .points
+            .iter()
+            .map(|p| self.equilibrium_at(protocol, stabilised, &p.q).ok())
+            .collect();
+        let points: Vec<Option<&Equilibrium>> = equilibria.iter().map(Option::as_ref).collect();
+        let scan = bound::scan(m, &points, &mut vec![None; points.len()]);
+        let Some(best) = scan.best else {
             return Err(ExerciseError::Static {
                 exercise: exercise.into(),
                 reason: self.why_infeasible(protocol, stabilised, &family.trace.points[0].q),
             });
         };
-        let refined = self.refine(family, &posture, best, &at);
+        let scanned = StaticPosture {
+            q: family.trace.points[best.point].q.clone(),
+            equilibrium: equilibria[best.point].clone().expect("a solved point"),
+            bounds: best.bounds,
+            largest: best.largest,
+        };
+        let refined = self.refine(family, &posture, best.point, &at);
         let chosen = match refined {
-            Some(s) if s.largest.force > scanned[best].as_ref().unwrap().largest.force => s,
-            _ => scanned[best].clone().unwrap(),
+            Some(s) if s.largest.force > scanned.largest.force => s,
+            _ => scanned,
         };
         let pattern =
             programme::least_effort(&chosen.equilibrium, &chosen.bounds, chosen.largest.force)

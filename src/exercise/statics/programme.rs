@@ -1,18 +1,20 @@
-//! The static method's two programmes at one posture (docs/method.md §8), solved by Clarabel
-//! (an interior-point solver for conic programmes; pure Rust):
+//! The static method's two programmes at one posture (docs/method.md §8):
 //!
 //! - the **largest force**: maximise F over muscle forces F_m ∈ [P_m, A_m], contact forces
-//!   n_c ≥ 0 and F ≥ 0 subject to the equilibrium rows.
+//!   n_c ≥ 0 and F ≥ 0 subject to the equilibrium rows; a linear programme of a few rows,
+//!   solved exactly at a vertex by the simplex of `simplex.rs`.
 //! - the **least effort** among the force sets reaching F* to 1e-9: minimise Σ u_m², u_m =
 //!   (F_m − P_m)/(A_m − P_m) each muscle's share of its force range (its activation where the
 //!   force is linear in activation, a rigid tendon), a strictly convex QP in the shares, so the
-//!   pattern is unique.
+//!   pattern is unique; solved by Clarabel (an interior-point solver for conic programmes;
+//!   pure Rust).
 //!
 //! Interior-point solutions meet the equalities to the solver's tolerance only, so the least-
 //! effort pattern is polished: the minimum-norm correction of the forces off their bounds that
 //! makes every equilibrium row balance to rounding.
 
 use super::equilibrium::Equilibrium;
+use super::simplex;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
@@ -57,6 +59,9 @@ pub struct Largest {
     pub per_active: Vec<f64>,
     /// ∂F*/∂P_m ≤ 0 per muscle.
     pub per_passive: Vec<f64>,
+    /// The equilibrium rows' multipliers y (per free coordinate, N per N·m): F* moves by y_q
+    /// per N·m added to row q's right-hand side (`bound.rs` bounds F* with them elsewhere).
+    pub multipliers: Vec<f64>,
 }
 
 /// One set of forces in equilibrium.
@@ -75,13 +80,12 @@ pub fn range(bounds: &Bounds, i: usize) -> f64 {
     (bounds.active[i] - bounds.passive[i]).max(0.0)
 }
 
-/// The programme's matrices: variables [u_1 … u_M, n_1 … n_C, F], u_m = (F_m − P_m)/(A_m − P_m)
+/// The least-effort programme's matrices: variables [u_1 … u_M, n_1 … n_C, F], u_m = (F_m − P_m)/(A_m − P_m)
 /// each muscle's share of its force range; rows the equilibrium's free coordinates (zero cone,
 /// the passive forces on the right-hand side), then u_m ≤ 1, −u_m ≤ 0, −n_c ≤ 0, −F ≤ −F_min
 /// (non-negative cone). In the shares the least-effort objective has a unit Hessian, where in
 /// the forces its weights 1/(A_m − P_m)² spanned 1e-5 to 1e12 (a muscle of 0.6 mN range) and
-/// the solver stopped on numerical errors; the largest-force programme was as fragile in the
-/// forces for a range that small.
+/// the solver stopped on numerical errors.
 struct Rows {
     a: CscMatrix<f64>,
     b: Vec<f64>,
@@ -181,36 +185,55 @@ fn solve(p: &CscMatrix<f64>, q: &[f64], r: &Rows) -> Result<(Vec<f64>, Vec<f64>)
     Err(last)
 }
 
-/// The largest exercise force the muscles hold in equilibrium at `eq`.
+/// The largest exercise force the muscles hold in equilibrium at `eq`, by the simplex
+/// (`simplex.rs`) in the forces: F_m ∈ [P_m, A_m], n_c ≥ 0, F ≥ 0. The envelope: with y the
+/// rows' multipliers of the maximisation (F* moves by y_q per unit of row q's right-hand side),
+/// c_m = −y·r_m is F*'s rate per newton of muscle m's force where it sits on a bound (zero
+/// where it is basic), so ∂F*/∂A_m = c_m·u_m and
+/// ∂F*/∂P_m = c_m·(1 − u_m), u_m its share of the range (1 on A_m, 0 on P_m).
 pub fn largest(eq: &Equilibrium, bounds: &Bounds) -> Result<Largest, ProgrammeError> {
-    let r = rows(eq, bounds, 0.0);
-    let (m, e) = (r.muscles, eq.free.len());
-    let f = m + r.contacts;
-    let n = r.a.n;
-    let mut q = vec![0.0; n];
-    q[f] = -1.0;
-    let (x, z) = solve(&CscMatrix::zeros((n, n)), &q, &r)?;
-    // The envelope: F* = −(optimal value), and the value moves by −z_q per unit of b_q and by
-    // z_q·x_j per unit of a_qj. With F_m = P_m + (A_m − P_m)·u_m, b holding −Σ P_m·r_m and a the
-    // columns (A_m − P_m)·r_m, c_m = −Σ_q z_q·r_m,q gives ∂F*/∂A_m = c_m·u_m and
-    // ∂F*/∂P_m = c_m·(1 − u_m) (c_m vanishes unless the muscle is on a bound).
+    let c = &eq.columns;
+    let (m, k) = (c.muscles.len(), c.contacts.len());
+    let row = |g: &Vec<f64>| -> Vec<f64> { eq.free.iter().map(|&q| g[q]).collect() };
+    let columns: Vec<Vec<f64>> = c
+        .muscles
+        .iter()
+        .chain(&c.contacts)
+        .chain(std::iter::once(&c.apparatus))
+        .map(row)
+        .collect();
+    let b: Vec<f64> = row(&c.gravity).iter().map(|g| -g).collect();
+    let mut cost = vec![0.0; m + k + 1];
+    cost[m + k] = -1.0;
+    let mut lower = bounds.passive.clone();
+    lower.extend(std::iter::repeat_n(0.0, k + 1));
+    let mut upper = bounds.active.clone();
+    upper.extend(std::iter::repeat_n(f64::INFINITY, k + 1));
+    let vertex = simplex::solve(&simplex::Problem {
+        columns: &columns,
+        b: &b,
+        cost: &cost,
+        lower: &lower,
+        upper: &upper,
+    })
+    .map_err(|o| match o {
+        simplex::Outcome::Infeasible => ProgrammeError::Infeasible,
+        other => ProgrammeError::Solver(format!("{other:?}")),
+    })?;
+    // The simplex minimises −F: the maximisation's multipliers are the negated ones.
+    let y: Vec<f64> = vertex.y.iter().map(|y| -y).collect();
     let (per_active, per_passive) = (0..m)
         .map(|i| {
-            let r_i = &eq.columns.muscles[i];
-            let c: f64 = -eq
-                .free
-                .iter()
-                .zip(&z[..e])
-                .map(|(&q, z)| z * r_i[q])
-                .sum::<f64>();
-            let u = x[i].clamp(0.0, 1.0);
-            (c * u, c * (1.0 - u))
+            let cm: f64 = -columns[i].iter().zip(&y).map(|(r, y)| r * y).sum::<f64>();
+            let u = ((vertex.x[i] - bounds.passive[i]) / span(bounds, i)).clamp(0.0, 1.0);
+            (cm * u, cm * (1.0 - u))
         })
         .unzip();
     Ok(Largest {
-        force: x[f],
+        force: vertex.x[m + k],
         per_active,
         per_passive,
+        multipliers: y,
     })
 }
 

@@ -1,0 +1,159 @@
+//! An upper bound on the largest force at a posture from multipliers of its equilibrium rows,
+//! and the scan of a family that solves the programme only where that bound can beat the best
+//! force found (docs/method.md §8.4).
+//!
+//! Weak duality: for any multipliers y of the rows Σ_m F_m r_m + Σ_c n_c r_c + F r_F = −g, every
+//! force set in equilibrium has F = y·(−g) + Σ_m (−y·r_m) F_m + Σ_c (−y·r_c) n_c + (1 − y·r_F) F.
+//! Where y·r_F ≥ 1 and y·r_c ≥ 0 (y is dual feasible: the last two sums cannot add), F* ≤
+//! y·(−g) + Σ_m max over [P_m, A_m] of (−y·r_m) F_m, with equality for the programme's optimal
+//! multipliers. The columns depend on the posture alone, so multipliers that were optimal at a
+//! point with other muscle parameters stay dual feasible there, and their bound stays close.
+
+use super::StaticError;
+use super::equilibrium::Equilibrium;
+use super::programme::{self, Bounds, Largest};
+use crate::model::Model;
+
+/// How far short of a contact's dual feasibility (−y·r_c, N per N) a multiplier set may fall and
+/// still bound: interior-point multipliers meet it to about the solver's tolerance, and a
+/// contact force of 10⁴ N then moves the bound by 10⁻⁵ N, well inside PRUNE_MARGIN.
+const CONTACT_SLACK: f64 = 1e-9;
+/// A point is skipped only when its bound is below the best force by this share (and 1 µN).
+const PRUNE_MARGIN: f64 = 1e-6;
+/// Without multipliers, every SEED_STRIDE-th point is solved first to lend them.
+const SEED_STRIDE: usize = 6;
+
+/// The bound on F* at `eq` with force ranges `bounds` from multipliers `y` (one per free row);
+/// `None` where `y` is not dual feasible at `eq`.
+pub fn upper_bound(eq: &Equilibrium, bounds: &Bounds, y: &[f64]) -> Option<f64> {
+    let c = &eq.columns;
+    let along =
+        |column: &[f64]| -> f64 { eq.free.iter().zip(y).map(|(&q, y)| y * column[q]).sum() };
+    // A positive multiple of y bounds as well; scaled so that F's reduced cost is 0 at most.
+    let apparatus = along(&c.apparatus);
+    if apparatus <= 0.0 {
+        return None;
+    }
+    let scale = 1.0 / apparatus.min(1.0);
+    if c.contacts.iter().any(|r| -scale * along(r) > CONTACT_SLACK) {
+        return None;
+    }
+    let mut bound = -scale * along(&c.gravity);
+    for (i, r) in c.muscles.iter().enumerate() {
+        let cost = -scale * along(r);
+        bound += (cost * bounds.passive[i]).max(cost * bounds.active[i]);
+    }
+    Some(bound)
+}
+
+/// A family's best point: its index, force ranges and largest force.
+#[derive(Clone, Debug)]
+pub struct Best {
+    pub point: usize,
+    pub bounds: Bounds,
+    pub largest: Largest,
+}
+
+/// The scan of a family's points.
+#[derive(Debug)]
+pub struct Scan {
+    /// The point with the largest F* (the lowest index among equal ones).
+    pub best: Option<Best>,
+    /// Where no point has a programme: the lowest-index point's reason.
+    pub first_error: Option<StaticError>,
+    /// Programmes solved (for the benchmarks' and tests' accounting).
+    pub solved: usize,
+}
+
+/// The point of `points` (`None` where a posture has no equilibrium) with the largest F* under
+/// `model`'s parameters, the same as solving every point's programme: a point is skipped only
+/// where a bound from multipliers (its own in `hints`, else its nearest point's) is below the
+/// best force found. Points are solved in the order of their bounds; each solved point's
+/// multipliers are kept in `hints` for the next scan.
+pub fn scan(
+    model: &Model,
+    points: &[Option<&Equilibrium>],
+    hints: &mut [Option<Vec<f64>>],
+) -> Scan {
+    let mut errors: Vec<(usize, StaticError)> = Vec::new();
+    let mut ranges: Vec<Option<Bounds>> = Vec::with_capacity(points.len());
+    for (k, eq) in points.iter().enumerate() {
+        ranges.push(eq.and_then(|eq| match Bounds::at(model, eq) {
+            Ok(b) => Some(b),
+            Err(e) => {
+                errors.push((k, e));
+                None
+            }
+        }));
+    }
+    let mut best: Option<Best> = None;
+    let mut solved = 0;
+    let mut solve = |k: usize, best: &mut Option<Best>, hints: &mut [Option<Vec<f64>>]| {
+        let (Some(eq), Some(bounds)) = (points[k], ranges[k].as_ref()) else {
+            return;
+        };
+        solved += 1;
+        match programme::largest(eq, bounds) {
+            Ok(largest) => {
+                hints[k] = Some(largest.multipliers.clone());
+                let better = best.as_ref().is_none_or(|b| {
+                    largest.force > b.largest.force
+                        || (largest.force == b.largest.force && k < b.point)
+                });
+                if better {
+                    *best = Some(Best {
+                        point: k,
+                        bounds: bounds.clone(),
+                        largest,
+                    });
+                }
+            }
+            Err(e) => errors.push((k, StaticError::Programme(e))),
+        }
+    };
+    let mut done = vec![false; points.len()];
+    if hints.iter().all(Option::is_none) {
+        for k in (0..points.len()).step_by(SEED_STRIDE) {
+            solve(k, &mut best, hints);
+            done[k] = true;
+        }
+    }
+    // Each remaining point's bound, from its own multipliers or its nearest point's.
+    let lent: Vec<Option<usize>> = (0..points.len())
+        .map(|k| {
+            (0..points.len())
+                .filter(|&j| hints[j].is_some())
+                .min_by_key(|&j| (j.abs_diff(k), j))
+        })
+        .collect();
+    let mut order: Vec<(f64, usize)> = (0..points.len())
+        .filter(|&k| !done[k])
+        .filter_map(|k| {
+            let (eq, bounds) = (points[k]?, ranges[k].as_ref()?);
+            let bound = lent[k]
+                .and_then(|j| upper_bound(eq, bounds, hints[j].as_ref()?))
+                .unwrap_or(f64::INFINITY);
+            Some((bound, k))
+        })
+        .collect();
+    order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    for (bound, k) in order {
+        if let Some(b) = &best {
+            let f = b.largest.force;
+            if bound < f - PRUNE_MARGIN * f.abs() - 1e-6 {
+                break;
+            }
+        }
+        solve(k, &mut best, hints);
+    }
+    errors.sort_by_key(|e| e.0);
+    Scan {
+        first_error: if best.is_none() {
+            errors.into_iter().next().map(|e| e.1)
+        } else {
+            None
+        },
+        best,
+        solved,
+    }
+}

@@ -1,0 +1,327 @@
+//! A dense bounded-variable primal simplex for the static method's largest-force programme:
+//! minimise cᵀx subject to A x = b, l ≤ x ≤ u (u may be infinite), with l finite. The programme
+//! has a few rows (the free coordinates) and a few tens of columns, so the basis is inverted
+//! afresh at each step (no factor updates to drift) and the basic values are recomputed from the
+//! nonbasic ones. Dantzig's rule picks the entering column; after a run of steps that do not
+//! move, Bland's rule (the lowest index) takes over, which cannot cycle.
+//!
+//! Phase 1 starts every column on its lower bound and one artificial column per row
+//! carrying that row's residual; minimising their sum finds a feasible vertex or shows there is
+//! none. Phase 2 then holds the artificials at zero.
+
+use nalgebra::DMatrix;
+
+/// A step of the entering column's reduced cost below this (relative to the costs' scale) is
+/// optimal.
+const OPTIMALITY: f64 = 1e-11;
+/// Entries of the entering direction below this are taken as zero in the ratio test.
+const PIVOT: f64 = 1e-11;
+/// Phase 1 ends feasible when the artificials' sum is below this share of the rows' scale.
+const FEASIBILITY: f64 = 1e-10;
+/// Steps that do not move before Bland's rule takes over.
+const STALL: usize = 8;
+/// Steps per phase before the solve gives up (the programme needs a few tens).
+const MAX_STEPS: usize = 10_000;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Outcome {
+    Infeasible,
+    Unbounded,
+    /// The step limit was reached (degenerate cycling that Bland's rule did not end).
+    Stalled,
+}
+
+/// An optimal vertex: the values, and the rows' multipliers y (cᵀx moves by y_i per unit of b_i;
+/// every column's reduced cost c_j − y·A_j is ≥ 0 at its lower bound and ≤ 0 at its upper).
+#[derive(Debug, Clone)]
+pub struct Vertex {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+/// The programme, column-wise: `columns[j]` is A's column j (length rows).
+pub struct Problem<'a> {
+    pub columns: &'a [Vec<f64>],
+    pub b: &'a [f64],
+    pub cost: &'a [f64],
+    pub lower: &'a [f64],
+    pub upper: &'a [f64],
+}
+
+struct State {
+    /// Column index per row of the basis (artificial columns are n + row).
+    basis: Vec<usize>,
+    /// Whether a nonbasic column sits on its upper bound.
+    at_upper: Vec<bool>,
+    x: Vec<f64>,
+}
+
+/// The optimal vertex of `p`.
+pub fn solve(p: &Problem) -> Result<Vertex, Outcome> {
+    let (m, n) = (p.b.len(), p.columns.len());
+    // Artificial column i is sign_i·e_i with the row's residual at the lower bounds.
+    let residual: Vec<f64> = (0..m)
+        .map(|i| p.b[i] - (0..n).map(|j| p.columns[j][i] * p.lower[j]).sum::<f64>())
+        .collect();
+    let sign: Vec<f64> = residual
+        .iter()
+        .map(|r| if *r < 0.0 { -1.0 } else { 1.0 })
+        .collect();
+    let column = |j: usize, i: usize| -> f64 {
+        if j < n {
+            p.columns[j][i]
+        } else if j - n == i {
+            sign[i]
+        } else {
+            0.0
+        }
+    };
+    let mut lower: Vec<f64> = p.lower.to_vec();
+    let mut upper: Vec<f64> = p.upper.to_vec();
+    lower.extend(std::iter::repeat_n(0.0, m));
+    upper.extend(std::iter::repeat_n(f64::INFINITY, m));
+    let mut x = lower.clone();
+    for i in 0..m {
+        x[n + i] = residual[i].abs();
+    }
+    let mut state = State {
+        basis: (n..n + m).collect(),
+        at_upper: vec![false; n + m],
+        x,
+    };
+    let scale =
+        p.b.iter()
+            .chain(&residual)
+            .fold(1.0f64, |s, v| s.max(v.abs()));
+    let phase1: Vec<f64> = (0..n + m).map(|j| if j < n { 0.0 } else { 1.0 }).collect();
+    iterate(&mut state, &column, &phase1, &lower, &upper, p.b)?;
+    if state.x[n..].iter().sum::<f64>() > FEASIBILITY * scale {
+        return Err(Outcome::Infeasible);
+    }
+    upper[n..].fill(0.0);
+    let mut cost = p.cost.to_vec();
+    cost.extend(std::iter::repeat_n(0.0, m));
+    let y = iterate(&mut state, &column, &cost, &lower, &upper, p.b)?;
+    state.x.truncate(n);
+    Ok(Vertex { x: state.x, y })
+}
+
+/// Simplex steps from `state` until optimal for `cost`; the final multipliers.
+fn iterate(
+    state: &mut State,
+    column: &dyn Fn(usize, usize) -> f64,
+    cost: &[f64],
+    lower: &[f64],
+    upper: &[f64],
+    b: &[f64],
+) -> Result<Vec<f64>, Outcome> {
+    let m = b.len();
+    let total = cost.len();
+    let cost_scale = cost.iter().fold(0.0f64, |s, c| s.max(c.abs())).max(1.0);
+    let mut stalled = 0;
+    for _ in 0..MAX_STEPS {
+        let inverse = basis_inverse(state, column, m).ok_or(Outcome::Stalled)?;
+        // Basic values from the nonbasic ones.
+        let mut rhs: Vec<f64> = b.to_vec();
+        let basic: Vec<bool> = {
+            let mut v = vec![false; total];
+            for &j in &state.basis {
+                v[j] = true;
+            }
+            v
+        };
+        for j in (0..total).filter(|&j| !basic[j]) {
+            state.x[j] = if state.at_upper[j] {
+                upper[j]
+            } else {
+                lower[j]
+            };
+            if state.x[j] != 0.0 {
+                for (i, r) in rhs.iter_mut().enumerate() {
+                    *r -= column(j, i) * state.x[j];
+                }
+            }
+        }
+        for (row, &j) in state.basis.iter().enumerate() {
+            state.x[j] = (0..m).map(|i| inverse[(row, i)] * rhs[i]).sum();
+        }
+        // y = c_Bᵀ B⁻¹.
+        let y: Vec<f64> = (0..m)
+            .map(|i| {
+                state
+                    .basis
+                    .iter()
+                    .enumerate()
+                    .map(|(row, &j)| cost[j] * inverse[(row, i)])
+                    .sum()
+            })
+            .collect();
+        let reduced = |j: usize| cost[j] - (0..m).map(|i| y[i] * column(j, i)).sum::<f64>();
+        // The entering column: an improving reduced cost on a column free to move that way.
+        let bland = stalled >= STALL;
+        let mut entering: Option<(usize, f64)> = None;
+        for j in (0..total).filter(|&j| !basic[j] && upper[j] > lower[j]) {
+            let d = reduced(j);
+            let gain = if state.at_upper[j] { d } else { -d };
+            if gain > OPTIMALITY * cost_scale && entering.is_none_or(|(_, g)| !bland && gain > g) {
+                entering = Some((j, gain));
+            }
+        }
+        let Some((q, _)) = entering else {
+            return Ok(y);
+        };
+        // The entering column moves by t·s; the basic values by −t·s·w.
+        let s = if state.at_upper[q] { -1.0 } else { 1.0 };
+        let a_q: Vec<f64> = (0..m).map(|i| column(q, i)).collect();
+        let w: Vec<f64> = (0..m)
+            .map(|row| (0..m).map(|i| inverse[(row, i)] * a_q[i]).sum())
+            .collect();
+        let w_scale = w.iter().fold(0.0f64, |s, v| s.max(v.abs())).max(1.0);
+        let mut step = upper[q] - lower[q];
+        let mut leaving: Option<(usize, bool)> = None;
+        for (row, &j) in state.basis.iter().enumerate() {
+            let v = s * w[row];
+            let limit = if v > PIVOT * w_scale {
+                (state.x[j] - lower[j]).max(0.0) / v
+            } else if v < -PIVOT * w_scale && upper[j].is_finite() {
+                (upper[j] - state.x[j]).max(0.0) / -v
+            } else {
+                continue;
+            };
+            let better =
+                limit < step || (limit == step && leaving.is_some_and(|(r, _)| j < state.basis[r]));
+            if better {
+                step = limit;
+                leaving = Some((row, v < 0.0));
+            }
+        }
+        if !step.is_finite() {
+            return Err(Outcome::Unbounded);
+        }
+        stalled = if step == 0.0 { stalled + 1 } else { 0 };
+        match leaving {
+            None => state.at_upper[q] = !state.at_upper[q],
+            Some((row, to_upper)) => {
+                let j = state.basis[row];
+                state.at_upper[j] = to_upper;
+                state.at_upper[q] = false;
+                state.basis[row] = q;
+            }
+        }
+    }
+    Err(Outcome::Stalled)
+}
+
+fn basis_inverse(
+    state: &State,
+    column: &dyn Fn(usize, usize) -> f64,
+    m: usize,
+) -> Option<DMatrix<f64>> {
+    DMatrix::from_fn(m, m, |i, row| column(state.basis[row], i)).try_inverse()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(
+        columns: &[Vec<f64>],
+        b: &[f64],
+        cost: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+    ) -> Result<Vertex, Outcome> {
+        solve(&Problem {
+            columns,
+            b,
+            cost,
+            lower,
+            upper,
+        })
+    }
+
+    /// max x1 + x2 over x1 + 2 x2 + s = 4, 3 x1 + x2 + t = 6 (s, t ≥ 0 slacks), x ≥ 0: the
+    /// vertex (8/5, 6/5), value 14/5, multipliers (2/5, 1/5) (the dual's closed form).
+    #[test]
+    fn a_textbook_programme_and_its_multipliers() {
+        let cols = vec![
+            vec![1.0, 3.0],
+            vec![2.0, 1.0],
+            vec![1.0, 0.0],
+            vec![0.0, 1.0],
+        ];
+        let inf = f64::INFINITY;
+        let v = run(
+            &cols,
+            &[4.0, 6.0],
+            &[-1.0, -1.0, 0.0, 0.0],
+            &[0.0; 4],
+            &[inf; 4],
+        )
+        .unwrap();
+        assert!((v.x[0] - 1.6).abs() < 1e-14 && (v.x[1] - 1.2).abs() < 1e-14);
+        assert!((v.y[0] + 0.4).abs() < 1e-14 && (v.y[1] + 0.2).abs() < 1e-14);
+    }
+
+    /// A column's own bound limits the step (a bound flip, no basis change): max x1 + x2 with
+    /// x1 ≤ 1 over the same rows gives (1, 3/2).
+    #[test]
+    fn an_upper_bound_flips() {
+        let cols = vec![
+            vec![1.0, 3.0],
+            vec![2.0, 1.0],
+            vec![1.0, 0.0],
+            vec![0.0, 1.0],
+        ];
+        let inf = f64::INFINITY;
+        let v = run(
+            &cols,
+            &[4.0, 6.0],
+            &[-1.0, -1.0, 0.0, 0.0],
+            &[0.0; 4],
+            &[1.0, inf, inf, inf],
+        )
+        .unwrap();
+        assert!((v.x[0] - 1.0).abs() < 1e-14 && (v.x[1] - 1.5).abs() < 1e-14);
+    }
+
+    #[test]
+    fn infeasible_and_unbounded_programmes_are_told() {
+        let inf = f64::INFINITY;
+        // x1 + x2 = −1 with x ≥ 0.
+        let cols = vec![vec![1.0], vec![1.0]];
+        assert_eq!(
+            run(&cols, &[-1.0], &[0.0, 0.0], &[0.0; 2], &[inf; 2]).unwrap_err(),
+            Outcome::Infeasible
+        );
+        // max x1 over x1 − x2 = 0.
+        let cols = vec![vec![1.0], vec![-1.0]];
+        assert_eq!(
+            run(&cols, &[0.0], &[-1.0, 0.0], &[0.0; 2], &[inf; 2]).unwrap_err(),
+            Outcome::Unbounded
+        );
+    }
+
+    /// Beale's example, which cycles under Dantzig's rule with the textbook tie-breaking:
+    /// min −3/4 x4 + 20 x5 − 1/2 x6 + 6 x7 over three rows; the optimum is −5/4 at x4 = 1,
+    /// x6 = 1, x1 = 3/4 (rows two and three then bind x4 and x6).
+    #[test]
+    fn a_cycling_example_ends_at_its_optimum() {
+        let inf = f64::INFINITY;
+        let cols = vec![
+            vec![1.0, 0.0, 0.0],
+            vec![0.0, 1.0, 0.0],
+            vec![0.0, 0.0, 1.0],
+            vec![0.25, 0.5, 0.0],
+            vec![-8.0, -12.0, 0.0],
+            vec![-1.0, -0.5, 1.0],
+            vec![9.0, 3.0, 0.0],
+        ];
+        let cost = [0.0, 0.0, 0.0, -0.75, 20.0, -0.5, 6.0];
+        let v = run(&cols, &[0.0, 0.0, 1.0], &cost, &[0.0; 7], &[inf; 7]).unwrap();
+        let value: f64 = cost.iter().zip(&v.x).map(|(c, x)| c * x).sum();
+        assert!((value + 1.25).abs() < 1e-14, "{value}");
+        assert!((v.x[3] - 1.0).abs() < 1e-14 && (v.x[5] - 1.0).abs() < 1e-14);
+        assert!((v.x[0] - 0.75).abs() < 1e-14);
+    }
+}
