@@ -170,7 +170,7 @@ impl Simulator<'_> {
         let Some(best) = scan.best else {
             return Err(ExerciseError::Static {
                 exercise: exercise.into(),
-                reason: self.why_infeasible(protocol, stabilised, &family.trace.points[0].q),
+                reason: self.why_infeasible(protocol, stabilised, family, scan.first_error),
             });
         };
         let scanned = StaticPosture {
@@ -248,21 +248,32 @@ impl Simulator<'_> {
         Some(best)
     }
 
-    /// Why no posture of the family holds, in words: the programme's reason at `q` (a posture
-    /// of the family), naming the motions the muscles would have to balance.
-    fn why_infeasible(&self, protocol: usize, stabilised: &[JointIndex], q: &[f64]) -> String {
+    /// Why no posture of the family holds, in words: where some posture has an equilibrium,
+    /// the first such posture's reason (for an infeasible programme, naming the motions the
+    /// muscles would have to balance); where none has, the first posture's geometry.
+    fn why_infeasible(
+        &self,
+        protocol: usize,
+        stabilised: &[JointIndex],
+        family: &Family,
+        first_error: Option<StaticError>,
+    ) -> String {
         let m = self.model;
         let (fixed, held) = equilibrium::held(m, &m.protocols[protocol], stabilised);
         let motions: Vec<&str> = (0..m.coordinates.len())
             .filter(|c| !fixed.contains(c) && !held.contains(c))
             .map(|c| m.coordinates[c].name.as_str())
             .collect();
-        match self.static_posture(protocol, stabilised, q) {
-            Err(StaticError::Programme(ProgrammeError::Infeasible)) | Ok(_) => format!(
+        let error = first_error.or_else(|| {
+            self.equilibrium_at(protocol, stabilised, &family.trace.points[0].q)
+                .err()
+        });
+        match error {
+            Some(StaticError::Programme(ProgrammeError::Infeasible)) | None => format!(
                 "at no posture of the family can the muscles, within their force ranges and with the thorax only pushing, balance the motions {}",
                 motions.join(", ")
             ),
-            Err(e) => format!("no posture of the family has a static equilibrium: {e}"),
+            Some(e) => format!("no posture of the family has a static equilibrium: {e}"),
         }
     }
 }
