@@ -3,11 +3,12 @@
 //! solve), by the method's own dense simplex and by microlp (a general sparse simplex), on the
 //! same equilibria. Each returns F* per posture; `main` first checks the two agree.
 
-use microlp::{ComparisonOp, OptimizationDirection, Problem};
 use model_tool::exercise::Simulator;
 use model_tool::exercise::statics::{StaticPosture, programme};
 
 mod common;
+#[path = "../tests/common/microlp.rs"]
+mod microlp;
 
 fn postures() -> Vec<StaticPosture> {
     let m = common::default_model();
@@ -27,35 +28,9 @@ fn postures() -> Vec<StaticPosture> {
         .collect()
 }
 
-/// F* by microlp: the same variables, bounds and rows as `programme::largest`.
+/// F* by microlp (`tests/common/microlp.rs`).
 fn microlp_force(s: &StaticPosture) -> Option<f64> {
-    let eq = &s.equilibrium;
-    let c = &eq.columns;
-    let mut p = Problem::new(OptimizationDirection::Maximize);
-    let muscles: Vec<_> = (0..c.muscles.len())
-        .map(|i| p.add_var(0.0, (s.bounds.passive[i], s.bounds.active[i])))
-        .collect();
-    let contacts: Vec<_> = (0..c.contacts.len())
-        .map(|_| p.add_var(0.0, (0.0, f64::INFINITY)))
-        .collect();
-    let force = p.add_var(1.0, (0.0, f64::INFINITY));
-    for &q in &eq.free {
-        let mut row: Vec<_> = muscles
-            .iter()
-            .zip(&c.muscles)
-            .map(|(&v, r)| (v, r[q]))
-            .chain(contacts.iter().zip(&c.contacts).map(|(&v, r)| (v, r[q])))
-            .collect();
-        row.push((force, c.apparatus[q]));
-        // microlp refuses rows whose coefficients span more than about 1e6 (moment arms of
-        // 1e-17 m, rounding of zero).
-        row.retain(|(_, r)| r.abs() > 1e-12);
-        p.add_constraint(row.as_slice(), ComparisonOp::Eq, -c.gravity[q]);
-    }
-    match p.solve().ok()? {
-        microlp::SolveOutcome::Solution(sol) => Some(sol[force]),
-        microlp::SolveOutcome::Interrupted(_) => None,
-    }
+    microlp::largest_force(&s.equilibrium, &s.bounds)
 }
 
 fn main() {

@@ -269,7 +269,6 @@ fn static_derivatives_equal_differences_of_the_programmes() {
 /// multipliers' weak-duality bound (`bound.rs`) equals F* (strong duality) to 1e-10 (1.5e-13).
 #[test]
 fn the_largest_force_is_an_optimal_vertex_at_every_traced_posture() {
-    use microlp::{ComparisonOp, OptimizationDirection, Problem};
     use model_tool::exercise::statics::{bound, programme};
     use model_tool::fit::statics;
     let m = model_file("models/shoulder_girdle.xml");
@@ -290,32 +289,7 @@ fn the_largest_force_is_an_optimal_vertex_at_every_traced_posture() {
             let Ok(largest) = programme::largest(eq, &bounds) else {
                 continue;
             };
-            let c = &eq.columns;
-            let mut p = Problem::new(OptimizationDirection::Maximize);
-            let muscles: Vec<_> = (0..c.muscles.len())
-                .map(|i| p.add_var(0.0, (bounds.passive[i], bounds.active[i])))
-                .collect();
-            let contacts: Vec<_> = (0..c.contacts.len())
-                .map(|_| p.add_var(0.0, (0.0, f64::INFINITY)))
-                .collect();
-            let force = p.add_var(1.0, (0.0, f64::INFINITY));
-            for &q in &eq.free {
-                let mut row: Vec<_> = muscles
-                    .iter()
-                    .zip(&c.muscles)
-                    .map(|(&v, r)| (v, r[q]))
-                    .chain(contacts.iter().zip(&c.contacts).map(|(&v, r)| (v, r[q])))
-                    .collect();
-                row.push((force, c.apparatus[q]));
-                // microlp refuses rows whose coefficients span more than about 1e6; moment arms
-                // below 1 pm (rounding of zero, 1e-17 m) change F* by under 1e-9 N.
-                row.retain(|(_, r)| r.abs() > 1e-12);
-                p.add_constraint(row.as_slice(), ComparisonOp::Eq, -c.gravity[q]);
-            }
-            let other = match p.solve().unwrap() {
-                microlp::SolveOutcome::Solution(sol) => sol[force],
-                microlp::SolveOutcome::Interrupted(_) => unreachable!(),
-            };
+            let other = common::microlp::largest_force(eq, &bounds).expect("microlp solves it");
             let scale = largest.force.abs().max(1.0);
             worst = worst.max((largest.force - other).abs() / scale);
             let dual = bound::upper_bound(eq, &bounds, &largest.multipliers).unwrap();

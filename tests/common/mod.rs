@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod microlp;
+
 use model_tool::kinematics::Frames;
 use model_tool::load_model_text;
 use model_tool::model::Model;

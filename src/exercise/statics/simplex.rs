@@ -242,8 +242,8 @@ mod tests {
 
     /// max x1 + x2 over x1 + 2 x2 + s = 4, 3 x1 + x2 + t = 6 (s, t ≥ 0 slacks), x ≥ 0: the
     /// vertex (8/5, 6/5), value 14/5, multipliers (2/5, 1/5) (the dual's closed form).
-    #[test]
-    fn a_textbook_programme_and_its_multipliers() {
+    /// The textbook programme's rows with x1 bounded above by `x1_max`.
+    fn textbook(x1_max: f64) -> Vertex {
         let cols = vec![
             vec![1.0, 3.0],
             vec![2.0, 1.0],
@@ -251,14 +251,19 @@ mod tests {
             vec![0.0, 1.0],
         ];
         let inf = f64::INFINITY;
-        let v = run(
+        run(
             &cols,
             &[4.0, 6.0],
             &[-1.0, -1.0, 0.0, 0.0],
             &[0.0; 4],
-            &[inf; 4],
+            &[x1_max, inf, inf, inf],
         )
-        .unwrap();
+        .unwrap()
+    }
+
+    #[test]
+    fn a_textbook_programme_and_its_multipliers() {
+        let v = textbook(f64::INFINITY);
         assert!((v.x[0] - 1.6).abs() < 1e-14 && (v.x[1] - 1.2).abs() < 1e-14);
         assert!((v.y[0] + 0.4).abs() < 1e-14 && (v.y[1] + 0.2).abs() < 1e-14);
     }
@@ -267,21 +272,7 @@ mod tests {
     /// x1 ≤ 1 over the same rows gives (1, 3/2).
     #[test]
     fn an_upper_bound_flips() {
-        let cols = vec![
-            vec![1.0, 3.0],
-            vec![2.0, 1.0],
-            vec![1.0, 0.0],
-            vec![0.0, 1.0],
-        ];
-        let inf = f64::INFINITY;
-        let v = run(
-            &cols,
-            &[4.0, 6.0],
-            &[-1.0, -1.0, 0.0, 0.0],
-            &[0.0; 4],
-            &[1.0, inf, inf, inf],
-        )
-        .unwrap();
+        let v = textbook(1.0);
         assert!((v.x[0] - 1.0).abs() < 1e-14 && (v.x[1] - 1.5).abs() < 1e-14);
     }
 
