@@ -15,8 +15,9 @@ use super::programme::{self, Bounds, Largest};
 use crate::model::Model;
 
 /// How far short of a contact's dual feasibility (−y·r_c, N per N) a multiplier set may fall and
-/// still bound: interior-point multipliers meet it to about the solver's tolerance, and a
-/// contact force of 10⁴ N then moves the bound by 10⁻⁵ N, well inside PRUNE_MARGIN.
+/// still bound: the simplex's multipliers meet it to its optimality tolerance (1e-11), and
+/// borrowed ones are refused beyond this; a contact force of 10⁴ N then moves the bound by at
+/// most 10⁻⁵ N, well inside PRUNE_MARGIN.
 const CONTACT_SLACK: f64 = 1e-9;
 /// A point is skipped only when its bound is below the best force by this share (and 1 µN).
 const PRUNE_MARGIN: f64 = 1e-6;
