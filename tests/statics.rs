@@ -482,15 +482,16 @@ fn the_static_tables_of_the_all_12_fit() {
     });
 }
 
-/// A family that no posture holds, through the binary: with the upper trapezius's optimal fibre
-/// halved its passive force at every elevation posture exceeds what the other muscles and a
-/// pushing thorax can balance. The error is positioned at the exercise's row of the targets file,
-/// names the exercise and the motions the muscles cannot hold (not the geometry of the family's
-/// first posture), and the exit code is 1.
+/// A family that no posture holds, through the binary: with the levator's optimal fibre halved
+/// its passive force at every retraction posture exceeds what the other muscles and a pushing
+/// thorax can balance. The error is positioned at the exercise's row of the targets file, names
+/// the exercise and the motions the muscles cannot hold, not the geometry of the family's first
+/// posture (where an end of ltdt is inside its obstacle, which the message named before), and
+/// the exit code is 1.
 #[test]
 fn a_family_no_posture_holds_is_named_with_its_motions() {
     let text = std::fs::read_to_string(common::root("models/shoulder_girdle.xml")).unwrap();
-    let at = text.find(r#"<Muscle name="trapc""#).unwrap();
+    let at = text.find(r#"<Muscle name="lvs""#).unwrap();
     let open = at + text[at..].find("<optimal_fiber_length").unwrap();
     let start = open + text[open..].find('>').unwrap() + 1;
     let end = start + text[start..].find('<').unwrap();
@@ -499,7 +500,12 @@ fn a_family_no_posture_holds_is_named_with_its_motions() {
     let dir = common::test_dir("static_infeasible_family");
     let model = dir.join("model.xml");
     std::fs::write(&model, weak).unwrap();
-    let targets = common::root("models/targets/garner_shim_male.csv");
+    let all = std::fs::read_to_string(common::root("models/targets/garner_shim_male.csv")).unwrap();
+    let mut lines = all.lines();
+    let header = lines.next().unwrap();
+    let row = lines.find(|l| l.starts_with("ret_back,")).unwrap();
+    let targets = dir.join("ret_back.csv");
+    std::fs::write(&targets, format!("{header}\n{row}\n")).unwrap();
     let out = common::tool(&[
         "simulate",
         model.to_str().unwrap(),
@@ -510,7 +516,7 @@ fn a_family_no_posture_holds_is_named_with_its_motions() {
     let err = common::stderr(&out);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("garner_shim_male.csv:2:1: error: exercise 'elev_lo': at no posture of the family can the muscles, within their force ranges and with the thorax only pushing, balance the motions sc_protraction, sc_elevation, ac_protraction, ac_lateral_rotation, ac_tilt"),
+        err.contains("ret_back.csv:2:1: error: exercise 'ret_back': at no posture of the family can the muscles, within their force ranges and with the thorax only pushing, balance the motions sc_protraction, sc_elevation, ac_protraction, ac_lateral_rotation, ac_tilt"),
         "{err}"
     );
 }
