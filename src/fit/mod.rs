@@ -37,6 +37,8 @@ pub const POLISH_BUDGET: usize = 40;
 /// from where it stopped with its damping afresh (as one run of 1200 iterations, the all-12
 /// polish of seeds 7, 8 and 10 did not converge; in runs of 300 it converges in 316–476).
 pub const POLISH_SEGMENT: usize = 5;
+/// Draws of a restart's kick before a start that cannot be simulated is kept as the run.
+pub const KICK_DRAWS: usize = 8;
 
 /// How to fit.
 #[derive(Clone, Debug, PartialEq)]
@@ -261,19 +263,33 @@ fn search(
             Some((r, j))
         })
     };
-    // The runs: the model's values (or the rescaled start), then the kicked restarts.
+    // The runs: the model's values (or the rescaled start), then the kicked restarts. A kick
+    // whose start cannot be simulated (under the static method, a family no posture holds) is
+    // drawn again, up to KICK_DRAWS times; its evaluation is counted in the run that follows.
     for run in 0..runs_total {
-        let start: Vec<f64> = match &best {
-            None => first.to_vec(),
-            Some(b) => b
-                .x
-                .iter()
-                .zip(vars.iter())
-                .map(|(x, v)| (x * (1.0 + options.kick * random.symmetric())).clamp(v.min, v.max))
-                .collect(),
-        };
         let best_cost = best.as_ref().map_or(f64::INFINITY, |b| b.cost);
-        let outcome = solve(&start, options.solver, run, best_cost);
+        let (mut draws, mut failed_evaluations) = (0, 0);
+        let mut outcome = loop {
+            draws += 1;
+            let start: Vec<f64> = match &best {
+                None => first.to_vec(),
+                Some(b) => {
+                    b.x.iter()
+                        .zip(vars.iter())
+                        .map(|(x, v)| {
+                            (x * (1.0 + options.kick * random.symmetric())).clamp(v.min, v.max)
+                        })
+                        .collect()
+                }
+            };
+            let outcome = solve(&start, options.solver, run, best_cost);
+            let start_failed = outcome.iterations == 0 && !outcome.cost.is_finite();
+            if best.is_none() || !start_failed || draws >= KICK_DRAWS {
+                break outcome;
+            }
+            failed_evaluations += outcome.evaluations;
+        };
+        outcome.evaluations += failed_evaluations;
         runs.push(outcome.clone());
         if best.as_ref().is_none_or(|b| outcome.cost < b.cost) {
             best = Some(outcome);
@@ -367,4 +383,55 @@ fn evaluate(
         .iter()
         .map(|f| sim.maximum_with(f, tables.as_ref()))
         .collect::<Result<_, _>>()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A restart whose kicked start cannot be evaluated is drawn again: on r = x − 1 (one
+    /// variable in [0.5, 2]) that fails wherever x > 1, every restart from the optimum x = 1 kicks
+    /// upward half the time, and each still runs from a start that evaluates; the failed draws'
+    /// evaluations are counted.
+    #[test]
+    fn a_kick_that_cannot_be_evaluated_is_drawn_again() {
+        let vars = [Variable {
+            muscle: 0,
+            kind: MuscleParameter::OptimalFiberLength,
+            min: 0.5,
+            max: 2.0,
+        }];
+        let options = Options {
+            restarts: 6,
+            ..Options::default()
+        };
+        let (mut calls, mut failures) = (0, 0);
+        let (best, runs) = search(
+            &[0.8],
+            &vars,
+            &options,
+            &mut |x| {
+                calls += 1;
+                if x[0] > 1.0 + 1e-12 {
+                    failures += 1;
+                    return Err(SimulationError::Exercise(
+                        crate::exercise::ExerciseError::Static {
+                            exercise: "elev_lo".into(),
+                            reason: "no posture holds".into(),
+                        },
+                    ));
+                }
+                let r = DVector::from_element(1, x[0] - 1.0);
+                let j = DMatrix::from_element(1, 1, 1.0);
+                Ok((r, j, (x[0] - 1.0).abs() * 100.0))
+            },
+            &mut |_| {},
+        )
+        .unwrap();
+        assert_eq!(runs.len(), 7);
+        assert!(runs.iter().all(|r| r.cost.is_finite()), "{runs:?}");
+        assert!(failures > 0, "no kick went upward");
+        assert_eq!(runs.iter().map(|r| r.evaluations).sum::<usize>(), calls);
+        assert!(best.cost < 1e-20);
+    }
 }
