@@ -480,6 +480,206 @@ fn the_static_tables_of_the_all_12_fit() {
     common::with_snapshots("", || {
         insta::assert_snapshot!("fit_default_static", common::stdout(&out));
     });
+    // The figures docs/reproduction.md reads from the fitted and initial models' static runs.
+    let fitted = static_json(dir.join("fitted.xml").to_str().unwrap());
+    let initial = static_json("models/shoulder_girdle.xml");
+    let six = elevation_depression_error(&fitted);
+    let figures = format!(
+        "{}\nΣ|error| over the elevations and depressions {six:.1}\nTable 2 cells agreeing, initial parameters: {}\n",
+        static_figures(&fitted),
+        table_2_agreement(&initial).0
+    );
+    common::with_snapshots("", || {
+        insta::assert_snapshot!("fit_default_static_figures", figures);
+    });
+}
+
+/// `simulate --method static --format json` of `model` on the Garner & Shim targets.
+fn static_json(model: &str) -> serde_json::Value {
+    let out = common::tool(&[
+        "simulate",
+        model,
+        "models/targets/garner_shim_male.csv",
+        "--method",
+        "static",
+        "--format",
+        "json",
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Σ|error %| of a run's elevations and depressions.
+fn elevation_depression_error(run: &serde_json::Value) -> f64 {
+    run["exercises"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| {
+            let n = e["name"].as_str().unwrap();
+            n.starts_with("elev") || n.starts_with("dep")
+        })
+        .map(|e| e["error_pct"].as_f64().unwrap().abs())
+        .sum()
+}
+
+/// Activation cells (active: a > 0.05) agreeing with the thesis's Table 2, and the cells it
+/// gives.
+fn table_2_agreement(run: &serde_json::Value) -> (usize, usize) {
+    let text =
+        std::fs::read_to_string(common::root("tests/data/thesis/table2_activations.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let table: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let (mut agree, mut cells) = (0, 0);
+    for e in run["exercises"].as_array().unwrap() {
+        let column = header.iter().position(|h| *h == e["name"]).unwrap();
+        for m in e["muscles"].as_array().unwrap() {
+            let row = table.iter().find(|r| r[0] == m["name"]).unwrap();
+            if row[column] == "-" {
+                continue;
+            }
+            cells += 1;
+            let active = m["activation"].as_f64().unwrap() > 0.05;
+            agree += usize::from(active == (row[column] == "1"));
+        }
+    }
+    (agree, cells)
+}
+
+/// The fibre, passive-share, contact and role figures of a static run.
+fn static_figures(run: &serde_json::Value) -> String {
+    let exercises = run["exercises"].as_array().unwrap();
+    let f = |v: &serde_json::Value| v.as_f64().unwrap();
+    let muscles: Vec<&str> = exercises[0]["muscles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    let mean = |i: usize| {
+        exercises
+            .iter()
+            .map(|e| f(&e["muscles"][i]["normalized_fiber_length"]))
+            .sum::<f64>()
+            / exercises.len() as f64
+    };
+    let means: Vec<f64> = (0..muscles.len()).map(mean).collect();
+    let mut out = format!(
+        "Σ|error| {:.1}\nmean l/Lom per muscle {:.2}–{:.2}\n",
+        f(&run["total_abs_error_pct"]),
+        means.iter().cloned().fold(f64::INFINITY, f64::min),
+        means.iter().cloned().fold(0.0, f64::max)
+    );
+    let mut outside = Vec::new();
+    let mut passive = (0.0, String::new());
+    let mut contacts = (f64::INFINITY, 0.0f64);
+    for e in exercises {
+        let name = e["name"].as_str().unwrap();
+        let list = e["muscles"].as_array().unwrap();
+        let active = |m: &serde_json::Value| f(&m["activation"]) > 0.05;
+        let total: f64 = list
+            .iter()
+            .filter(|m| active(m))
+            .map(|m| f(&m["force_n"]))
+            .sum();
+        for m in list {
+            let l = f(&m["normalized_fiber_length"]);
+            if active(m) && !(0.5..=1.5).contains(&l) {
+                outside.push(format!("{} {name} {l:.2}", m["name"].as_str().unwrap()));
+            } else if !active(m) && f(&m["passive_force_n"]) / total > passive.0 {
+                passive = (
+                    f(&m["passive_force_n"]) / total,
+                    format!(
+                        "{} at {name}, {:.1} N",
+                        m["name"].as_str().unwrap(),
+                        f(&m["passive_force_n"])
+                    ),
+                );
+            }
+        }
+        for c in e["contact_forces"].as_array().unwrap() {
+            let n = f(&c["normal_force_n"]);
+            contacts = (contacts.0.min(n), contacts.1.max(n));
+        }
+    }
+    out += &format!(
+        "active fibres outside 0.5–1.5 Lom: {}: {}\nlargest passive share of an inactive muscle {:.1} % ({})\ncontact forces {:.1}–{:.1} N\n",
+        outside.len(),
+        outside.join(", "),
+        100.0 * passive.0,
+        passive.1,
+        contacts.0,
+        contacts.1
+    );
+    let (agree, cells) = table_2_agreement(run);
+    out +=
+        &format!("Table 2 cells agreeing: {agree} of {cells}\nroles (activation per exercise):\n");
+    let roles = [
+        ("lvs", "elev"),
+        ("trapc", "elev"),
+        ("trapt", "dep"),
+        ("pmn", "dep"),
+        ("ltdt", "dep"),
+        ("ltdl", "dep"),
+        ("ltdi", "dep"),
+        ("serants", "pro"),
+        ("serantm", "pro"),
+        ("seranti", "pro"),
+        ("pmn", "pro"),
+        ("rmn", "ret"),
+        ("rmjt2", "ret"),
+        ("rmjt3", "ret"),
+        ("trapt1", "ret"),
+    ];
+    for (muscle, family) in roles {
+        let i = muscles.iter().position(|m| *m == muscle).unwrap();
+        let cells: Vec<String> = exercises
+            .iter()
+            .filter(|e| e["name"].as_str().unwrap().starts_with(family))
+            .map(|e| format!("{:.2}", f(&e["muscles"][i]["activation"])))
+            .collect();
+        out += &format!("  {muscle:8} {family:5} {}\n", cells.join(" "));
+    }
+    out
+}
+
+/// The static elevation/depression fit: Σ|error| over its six exercises and over all 12, and
+/// the parameters it leaves on a bound (docs/reproduction.md).
+#[test]
+fn the_static_elevation_depression_fit() {
+    let dir = common::test_dir("static_fit_elevdep");
+    let out = common::tool(&[
+        "fit",
+        "models/shoulder_girdle.xml",
+        "models/targets/garner_shim_male.csv",
+        "--method",
+        "static",
+        "--exercises",
+        "elev_*,dep_*",
+        "--format",
+        "json",
+        "-o",
+        dir.join("fitted.xml").to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let six = elevation_depression_error(&json);
+    let on_bound: Vec<String> = json["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["at_bound"].as_bool().unwrap())
+        .map(|p| p["muscle"].as_str().unwrap().to_string())
+        .collect();
+    let figures = format!(
+        "Σ|error| over the six {six:.1}, over 12 {:.1}\nparameters on a bound: {}\n",
+        json["total_abs_error_pct"].as_f64().unwrap(),
+        on_bound.join(", ")
+    );
+    common::with_snapshots("", || {
+        insta::assert_snapshot!("fit_elevdep_static_figures", figures);
+    });
 }
 
 /// A family that no posture holds, through the binary: with the levator's optimal fibre halved
