@@ -263,6 +263,22 @@ fn static_derivatives_equal_differences_of_the_programmes() {
     );
 }
 
+/// The default model and its 12 static families.
+fn default_families() -> (Model, Vec<model_tool::fit::statics::StaticFamily>) {
+    let m = model_file("models/shoulder_girdle.xml");
+    let targets = garner_shim_targets(&m);
+    let families = model_tool::fit::statics::families(&m, &targets, false).unwrap();
+    (m, families)
+}
+
+/// Every Lom and Lst of `model` moved by a factor within 1 ± `share`.
+fn perturb(model: &mut Model, rng: &mut common::Rng, share: f64) {
+    for muscle in &mut model.muscles {
+        muscle.optimal_fiber_length.value *= 1.0 + rng.range(-share, share);
+        muscle.tendon_slack_length.value *= 1.0 + rng.range(-share, share);
+    }
+}
+
 /// Every traced posture's largest-force programme of the 12 families, with the default model's
 /// parameters and with every Lom and Lst moved by up to ±15 %: the simplex's F* equals a second
 /// solver's (microlp, an independent simplex) to 1e-10 relative (measured 1.3e-12), and its
@@ -270,19 +286,13 @@ fn static_derivatives_equal_differences_of_the_programmes() {
 #[test]
 fn the_largest_force_is_an_optimal_vertex_at_every_traced_posture() {
     use model_tool::exercise::statics::{bound, programme};
-    use model_tool::fit::statics;
-    let m = model_file("models/shoulder_girdle.xml");
-    let targets = garner_shim_targets(&m);
-    let families = statics::families(&m, &targets, false).unwrap();
+    let (m, families) = default_families();
     let mut rng = common::Rng::new(11);
     let (mut solved, mut worst, mut worst_dual) = (0, 0.0f64, 0.0f64);
     for moved in [false, true] {
         let mut model = m.clone();
         if moved {
-            for muscle in &mut model.muscles {
-                muscle.optimal_fiber_length.value *= 1.0 + rng.range(-0.15, 0.15);
-                muscle.tendon_slack_length.value *= 1.0 + rng.range(-0.15, 0.15);
-            }
+            perturb(&mut model, &mut rng, 0.15);
         }
         for eq in families.iter().flat_map(|f| f.points.iter().flatten()) {
             let bounds = programme::Bounds::at(&model, eq).unwrap();
@@ -317,10 +327,7 @@ fn the_largest_force_is_an_optimal_vertex_at_every_traced_posture() {
 #[test]
 fn the_pruned_scan_equals_the_full_scan() {
     use model_tool::exercise::statics::{bound, programme};
-    use model_tool::fit::statics;
-    let m = model_file("models/shoulder_girdle.xml");
-    let targets = garner_shim_targets(&m);
-    let families = statics::families(&m, &targets, false).unwrap();
+    let (m, families) = default_families();
     let mut hints: Vec<Vec<Option<Vec<f64>>>> = families
         .iter()
         .map(|f| vec![None; f.points.len()])
@@ -347,10 +354,7 @@ fn the_pruned_scan_equals_the_full_scan() {
             assert_eq!(got, best, "{}", f.target.exercise);
             pruned += scan.solved;
         }
-        for muscle in &mut model.muscles {
-            muscle.optimal_fiber_length.value *= 1.0 + rng.range(-0.03, 0.03);
-            muscle.tendon_slack_length.value *= 1.0 + rng.range(-0.03, 0.03);
-        }
+        perturb(&mut model, &mut rng, 0.03);
     }
     eprintln!("{pruned} programmes solved of {full}");
     assert!(pruned < full / 2, "{pruned} of {full}");
@@ -466,17 +470,7 @@ fn the_static_report_shades_the_activations() {
 /// (docs/reproduction.md reads them).
 #[test]
 fn the_static_tables_of_the_all_12_fit() {
-    let dir = common::test_dir("static_fit_all_12");
-    let out = common::tool(&[
-        "fit",
-        "models/shoulder_girdle.xml",
-        "models/targets/garner_shim_male.csv",
-        "--method",
-        "static",
-        "-o",
-        dir.join("fitted.xml").to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", common::stderr(&out));
+    let (dir, out) = static_fit("static_fit_all_12", &[]);
     common::with_snapshots("", || {
         insta::assert_snapshot!("fit_default_static", common::stdout(&out));
     });
@@ -492,6 +486,26 @@ fn the_static_tables_of_the_all_12_fit() {
     common::with_snapshots("", || {
         insta::assert_snapshot!("fit_default_static_figures", figures);
     });
+}
+
+/// `fit --method static` of the default model on the Garner & Shim targets with `extra`
+/// options, the fitted model written to `fitted.xml` in a fresh directory named `name`.
+fn static_fit(name: &str, extra: &[&str]) -> (std::path::PathBuf, std::process::Output) {
+    let dir = common::test_dir(name);
+    let fitted = dir.join("fitted.xml");
+    let mut args = vec![
+        "fit",
+        "models/shoulder_girdle.xml",
+        "models/targets/garner_shim_male.csv",
+        "--method",
+        "static",
+        "-o",
+        fitted.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let out = common::tool(&args);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    (dir, out)
 }
 
 /// `simulate --method static --format json` of `model` on the Garner & Shim targets.
@@ -648,21 +662,10 @@ fn static_figures(run: &serde_json::Value) -> String {
 /// the parameters it leaves on a bound (docs/reproduction.md).
 #[test]
 fn the_static_elevation_depression_fit() {
-    let dir = common::test_dir("static_fit_elevdep");
-    let out = common::tool(&[
-        "fit",
-        "models/shoulder_girdle.xml",
-        "models/targets/garner_shim_male.csv",
-        "--method",
-        "static",
-        "--exercises",
-        "elev_*,dep_*",
-        "--format",
-        "json",
-        "-o",
-        dir.join("fitted.xml").to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", common::stderr(&out));
+    let (_, out) = static_fit(
+        "static_fit_elevdep",
+        &["--exercises", "elev_*,dep_*", "--format", "json"],
+    );
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let six = elevation_depression_error(&json);
     let on_bound: Vec<String> = json["parameters"]

@@ -3,7 +3,9 @@
 //! pattern there and the derivatives of both in every Lom and Lst.
 //!
 //! The equilibrium at each traced point depends on the posture alone, so it is built once per
-//! fit; an evaluation re-solves only the muscles' force ranges and the programmes. The force is
+//! fit; an evaluation re-solves the muscles' force ranges, and the largest-force programme only
+//! where its bound from the previous evaluation's multipliers can beat the best (`Hints`,
+//! `bound.rs`). The force is
 //! the maximum over the traced points, not refined between them as `simulate` does: a traced
 //! point is generically not a change of the programme's optimal vertex, so the held posture's
 //! derivatives are exact there, where the refined maximum sits on such a change (a kink in the
@@ -133,14 +135,10 @@ fn peak(
     let points: Vec<Option<&Equilibrium>> = family.points.iter().map(Option::as_ref).collect();
     let scan = bound::scan(model, &points, hints);
     let best = scan.best.map(|b| {
+        let k = b.point;
         (
-            b.point,
-            StaticPosture {
-                q: family.postures[b.point].clone(),
-                equilibrium: points[b.point].expect("a solved point").clone(),
-                bounds: b.bounds,
-                largest: b.largest,
-            },
+            k,
+            b.posture(&family.postures[k], points[k].expect("a solved point")),
         )
     });
     let first_error = scan.first_error;

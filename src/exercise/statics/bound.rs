@@ -9,9 +9,9 @@
 //! multipliers. The columns depend on the posture alone, so multipliers that were optimal at a
 //! point with other muscle parameters stay dual feasible there, and their bound stays close.
 
-use super::StaticError;
 use super::equilibrium::Equilibrium;
 use super::programme::{self, Bounds, Largest};
+use super::{StaticError, StaticPosture};
 use crate::model::Model;
 
 /// How far short of a contact's dual feasibility (−y·r_c, N per N) a multiplier set may fall and
@@ -55,6 +55,18 @@ pub struct Best {
     pub largest: Largest,
 }
 
+impl Best {
+    /// The best point's programme, at its posture `q` with its equilibrium.
+    pub fn posture(self, q: &[f64], equilibrium: &Equilibrium) -> StaticPosture {
+        StaticPosture {
+            q: q.to_vec(),
+            equilibrium: equilibrium.clone(),
+            bounds: self.bounds,
+            largest: self.largest,
+        }
+    }
+}
+
 /// The scan of a family's points.
 #[derive(Debug)]
 pub struct Scan {
@@ -62,7 +74,7 @@ pub struct Scan {
     pub best: Option<Best>,
     /// Where no point has a programme: the lowest-index point's reason.
     pub first_error: Option<StaticError>,
-    /// Programmes solved (for the benchmarks' and tests' accounting).
+    /// Programmes solved (the tests' accounting).
     pub solved: usize,
 }
 

@@ -173,13 +173,12 @@ impl Simulator<'_> {
                 reason: self.why_infeasible(protocol, stabilised, family, scan.first_error),
             });
         };
-        let scanned = StaticPosture {
-            q: family.trace.points[best.point].q.clone(),
-            equilibrium: equilibria[best.point].clone().expect("a solved point"),
-            bounds: best.bounds,
-            largest: best.largest,
-        };
-        let refined = self.refine(family, &posture, best.point, &at);
+        let point = best.point;
+        let scanned = best.posture(
+            &family.trace.points[point].q,
+            points[point].expect("a solved point"),
+        );
+        let refined = self.refine(family, &posture, point, &at);
         let chosen = match refined {
             Some(s) if s.largest.force > scanned.largest.force => s,
             _ => scanned,
