@@ -86,3 +86,24 @@ fn constraint_solve(bencher: divan::Bencher) {
         divan::black_box(q[4])
     });
 }
+
+/// One stub wrap in the stub frame (r = 0.025): where the cylinder's held wrap decides (below
+/// the seam), and where the line enters the solid and the path crosses the seam (every path over
+/// the solid weighed: both senses' crossings of both orders, the cap, the other sense's wrap).
+#[divan::bench(args = ["held cylinder", "over the solid"])]
+fn stub(bencher: divan::Bencher, case: &str) {
+    use nalgebra::Vector3;
+    let (p, s) = match case {
+        "held cylinder" => (
+            Vector3::new(-0.1, -0.005, -0.015),
+            Vector3::new(0.1, 0.0, -0.025),
+        ),
+        _ => (
+            Vector3::new(-0.02, -0.1, 0.1),
+            Vector3::new(0.01, 0.09, -0.09),
+        ),
+    };
+    bencher.bench_local(|| {
+        model_tool::path::stub::decide(divan::black_box(&p), divan::black_box(&s), 0.025, 1.0)
+    });
+}

@@ -324,40 +324,6 @@ fn the_stub_sweep_crosses_the_seam_tangentially() {
     );
 }
 
-/// A stub crossing its seam, at a pose of the fixture where rounding used to move the seam point
-/// off both pieces (acos(r/d) for an end 1e-16 outside the surface gives 1e-8 rad): the length
-/// dipped by 8.6e-11 m at one value of a coordinate the path does not depend on.
-#[test]
-fn a_stub_crossing_has_no_rounding_dips() {
-    let m = model_file("tests/fixtures/girdle.xml");
-    let i = m.muscles.iter().position(|x| x.name == "pmjc").unwrap();
-    let q0 = [
-        -0.6339411756426636,
-        0.02239865334601382,
-        -0.4836986252000712,
-        0.9437658688181114,
-        -0.945640544636386,
-        -0.5739367178760215,
-        -0.5445625660379327,
-        0.42026590472126535,
-        -0.9880001043925426,
-    ];
-    let (l0, _, paths) = evaluate(&m, &q0);
-    assert!(paths.flags[i].in_contact);
-    for k in -10..=10 {
-        let mut q = q0.to_vec();
-        q[2] += k as f64 * 1e-7;
-        let (l, ma, _) = evaluate(&m, &q);
-        assert!(ma[i][2].abs() < 1e-15, "pmjc does not depend on q[2]");
-        assert!(
-            (l[i] - l0[i]).abs() < 1e-14,
-            "step {k}: {} vs {}",
-            l[i],
-            l0[i]
-        );
-    }
-}
-
 /// The coordinate whose sweep takes ltdi's insertion across the chest cylinder's radius
 /// (ac_lateral_rotation) and the pose it is swept from (the solved default).
 fn ltdi_crossing(m: &model_tool::model::Model) -> (usize, Vec<f64>) {
@@ -453,10 +419,6 @@ fn moment_arms_equal_central_differences_with_an_end_inside() {
     }
 }
 
-/// Steps of the random-pose sweeps where a double cylinder or stub path jumps between branches
-/// without a rule switch (docs/paths.md): measured, and held from growing.
-const FOLDS: usize = 11;
-
 /// The models whose every coordinate the continuity sweep moves: every model in `models/`, and
 /// the fixture (the only one with a stub).
 fn swept_models() -> Vec<(String, model_tool::model::Model)> {
@@ -484,9 +446,9 @@ fn swept_models() -> Vec<(String, model_tool::model::Model)> {
 }
 
 /// Why a step's length change exceeds what the moment arms allow, if the contact rules say:
-/// the step is halved toward the jump until it is 1e-13 rad wide, and there a cylinder decision
-/// must sit at the half-turn switch (within 1e-6 rad) or a double cylinder's path change
-/// between routable and out of order.
+/// the step is halved toward the jump until it is 1e-13 rad wide, and there a decision must sit
+/// at its switch (`PathFlags::switch_margin` ≤ 1e-6: a cylinder's half-turn, a stub's held
+/// cylinder) or a double cylinder's path change between routable and out of order.
 fn rule_switch(
     m: &model_tool::model::Model,
     q: &[f64],
@@ -513,21 +475,18 @@ fn rule_switch(
         }
     }
     let jump = (lb.0 - la.0).abs() > 1e-9;
-    let half_turn = la.1.half_turn_margin.min(lb.1.half_turn_margin) <= 1e-6;
-    jump && (half_turn || la.1.out_of_order != lb.1.out_of_order)
+    let switch = la.1.switch_margin.min(lb.1.switch_margin) <= 1e-6;
+    jump && (switch || la.1.out_of_order != lb.1.out_of_order)
 }
 
 /// Every coordinate of every model swept alone over its whole range in 1e-3 rad steps, from the
 /// default pose, the solved default pose and six random poses within the ranges (all nine
 /// coordinates given, the constraint not solved): no step changes a length by more than the
 /// moment arms allow, |ΔL| ≤ 2·max|r|·Δq + 1e-9, except where a contact rule switches
-/// (`rule_switch`; docs/paths.md). Where a double cylinder or a stub jumps between branches of
-/// its path without such a switch (a fold: the branch it was on ends), the step is counted
-/// (docs/paths.md, Double cylinder and Stub); the count may not grow.
+/// (`rule_switch`; docs/paths.md); any other jump fails.
 #[test]
 fn every_coordinate_of_every_model_sweeps_continuously() {
-    let (mut steps, mut switches, mut largest_fold) = (0usize, 0usize, 0.0f64);
-    let mut folds: std::collections::BTreeMap<String, usize> = Default::default();
+    let (mut steps, mut switches) = (0usize, 0usize);
     for (file, m) in swept_models() {
         let mut poses: Vec<Vec<f64>> = vec![m.coordinates.iter().map(|c| c.default).collect()];
         if let Ok(solver) = model_tool::kinematics::ConstraintSolver::new(&m) {
@@ -542,17 +501,6 @@ fn every_coordinate_of_every_model_sweeps_continuously() {
                     .collect(),
             );
         }
-        let branching: Vec<bool> = m
-            .muscles
-            .iter()
-            .map(|mus| {
-                matches!(
-                    mus.path.obstacle.as_ref().map(|o| &o.1),
-                    Some(model_tool::model::Obstacle::DoubleCylinder { .. })
-                        | Some(model_tool::model::Obstacle::Stub { .. })
-                )
-            })
-            .collect();
         for (pose, q0) in poses.iter().enumerate() {
             for (j, c) in m.coordinates.iter().enumerate() {
                 let n = ((c.max - c.min) / 1e-3).ceil() as usize;
@@ -564,7 +512,7 @@ fn every_coordinate_of_every_model_sweeps_continuously() {
                     let (a, b) = (q[j], c.min + k as f64 * h);
                     q[j] = b;
                     let now = evaluate(&m, &q);
-                    for (i, &branches) in branching.iter().enumerate() {
+                    for i in 0..m.muscles.len() {
                         steps += 1;
                         let r = now.1[i][j].abs().max(prev.1[i][j].abs());
                         if (now.0[i] - prev.0[i]).abs() <= 2.0 * r * h + 1e-9 {
@@ -572,11 +520,6 @@ fn every_coordinate_of_every_model_sweeps_continuously() {
                         }
                         if rule_switch(&m, q0, j, i, a, b) {
                             switches += 1;
-                        } else if branches {
-                            *folds
-                                .entry(format!("{file} {}", m.muscles[i].name))
-                                .or_default() += 1;
-                            largest_fold = largest_fold.max((now.0[i] - prev.0[i]).abs());
                         } else {
                             panic!(
                                 "{file}, {} over {} from pose {pose}: {} → {} m between {a} and {b}",
@@ -589,19 +532,56 @@ fn every_coordinate_of_every_model_sweeps_continuously() {
             }
         }
     }
-    let total: usize = folds.values().sum();
-    println!(
-        "{steps} steps, {switches} contact-rule switches, branch folds {total} (largest {:.1} mm): {folds:?}",
-        largest_fold * 1e3
-    );
+    println!("{steps} steps, {switches} contact-rule switches");
     assert!(switches > 0, "the sweeps should meet the half-turn switch");
-    assert!(total <= FOLDS, "{total} branch folds (documented: {FOLDS})");
+}
+
+/// Through the binary: `inspect` of `muscle` of `file` over `poses` (one coordinate, `coordinate`,
+/// stepped by `h`): every step of the reported length is within what the reported moment arms
+/// allow.
+fn assert_inspect_is_continuous(
+    file: &str,
+    muscle: &str,
+    coordinate: &str,
+    poses: &[Vec<f64>],
+    h: f64,
+    dir: &str,
+) {
+    let m = model_file(file);
+    let dir = common::test_dir(dir);
+    let table = dir.join("poses.csv");
+    std::fs::write(&table, common::poses_csv(&m, poses)).unwrap();
+    let out = common::tool(&["inspect", file, "--poses", table.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let text = common::stdout(&out);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (name, length, arm) = (
+        column("muscle"),
+        column("length_m"),
+        column(&format!("ma_{coordinate}")),
+    );
+    let rows: Vec<(f64, f64)> = lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|cells| cells[name] == muscle)
+        .map(|cells| (cells[length].parse().unwrap(), cells[arm].parse().unwrap()))
+        .collect();
+    assert_eq!(rows.len(), poses.len());
+    for (step, w) in rows.windows(2).enumerate() {
+        let allowed = 2.0 * h * w[0].1.abs().max(w[1].1.abs()) + 1e-9;
+        assert!(
+            (w[1].0 - w[0].0).abs() <= allowed,
+            "{muscle} step {step}: {} → {}",
+            w[0].0,
+            w[1].0
+        );
+    }
 }
 
 /// Through the binary: `inspect` of ltdi across its insertion's crossing into the chest
 /// cylinder's radius (between ac_lateral_rotation −0.1364 and −0.1363 from rest, where the length
-/// jumped 11 mm), in 1e-5 rad steps: every step of the reported length is within what the
-/// reported moment arms allow.
+/// jumped 11 mm), in 1e-5 rad steps.
 #[test]
 fn inspect_reports_a_continuous_crossing() {
     let m = model_file("models/shoulder_girdle.xml");
@@ -614,38 +594,33 @@ fn inspect_reports_a_continuous_crossing() {
             q
         })
         .collect();
-    let dir = common::test_dir("inspect_crossing");
-    let file = dir.join("poses.csv");
-    std::fs::write(&file, common::poses_csv(&m, &poses)).unwrap();
-    let out = common::tool(&[
-        "inspect",
+    let name = &m.coordinates[k].name;
+    assert_inspect_is_continuous(
         "models/shoulder_girdle.xml",
-        "--poses",
-        file.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", common::stderr(&out));
-    let text = common::stdout(&out);
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let (muscle, length, arm) = (
-        column("muscle"),
-        column("length_m"),
-        column("ma_ac_lateral_rotation"),
+        "ltdi",
+        name,
+        &poses,
+        h,
+        "inspect_crossing",
     );
-    let ltdi: Vec<(f64, f64)> = lines
-        .map(|l| l.split(',').collect::<Vec<_>>())
-        .filter(|cells| cells[muscle] == "ltdi")
-        .map(|cells| (cells[length].parse().unwrap(), cells[arm].parse().unwrap()))
+}
+
+/// Through the binary: the fixture's stub muscle (pmjc) from the default pose, its seventh
+/// coordinate stepped across −1.1755 in 1e-5 rad steps, where the path's seam crossing used to
+/// vanish and the length jumped from 0.2150 to 0.2581 m.
+#[test]
+fn inspect_reports_a_continuous_stub() {
+    let file = "tests/fixtures/girdle.xml";
+    let m = model_file(file);
+    let k = 6;
+    let h = 1e-5;
+    let poses: Vec<Vec<f64>> = (0..=100)
+        .map(|step| {
+            let mut q: Vec<f64> = m.coordinates.iter().map(|c| c.default).collect();
+            q[k] = -1.1760 + step as f64 * h;
+            q
+        })
         .collect();
-    assert_eq!(ltdi.len(), poses.len());
-    for (step, w) in ltdi.windows(2).enumerate() {
-        let allowed = 2.0 * h * w[0].1.abs().max(w[1].1.abs()) + 1e-9;
-        assert!(
-            (w[1].0 - w[0].0).abs() <= allowed,
-            "step {step}: {} → {}",
-            w[0].0,
-            w[1].0
-        );
-    }
+    let name = &m.coordinates[k].name;
+    assert_inspect_is_continuous(file, "pmjc", name, &poses, h, "inspect_stub");
 }

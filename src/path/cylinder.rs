@@ -111,6 +111,72 @@ pub fn decide(
     (planar.map(|planar| helix(p, s, r, sense, planar)), margin)
 }
 
+/// The helix from `p` that leaves the surface after turning Δ = `delta` in sense `sense`
+/// from its tangent point, at height `z`: a piece of a composite path that meets the surface
+/// there. `None` when `p` is inside the radius or the piece has no length.
+pub fn helix_onto(
+    p: &Vector3<f64>,
+    delta: f64,
+    z: f64,
+    r: f64,
+    sense: f64,
+) -> Option<CylinderWrap> {
+    let (phi_q, a) = tangent(p, r, sense)?;
+    let phi_x = phi_q + sense * delta;
+    let x = Vector3::new(r * phi_x.cos(), r * phi_x.sin(), z);
+    (a + r * delta > 0.0).then(|| {
+        helix(
+            p,
+            &x,
+            r,
+            sense,
+            Planar {
+                phi_q,
+                delta,
+                a,
+                b: 0.0,
+            },
+        )
+    })
+}
+
+/// The helix to `s` from the surface point at height `z`, Δ = `delta` before the tangent point
+/// from `s` in sense `sense`.
+pub fn helix_off(delta: f64, z: f64, s: &Vector3<f64>, r: f64, sense: f64) -> Option<CylinderWrap> {
+    let (phi_t, b) = tangent(s, r, -sense)?;
+    let phi_q = phi_t - sense * delta;
+    let x = Vector3::new(r * phi_q.cos(), r * phi_q.sin(), z);
+    (b + r * delta > 0.0).then(|| {
+        helix(
+            &x,
+            s,
+            r,
+            sense,
+            Planar {
+                phi_q,
+                delta,
+                a: 0.0,
+                b,
+            },
+        )
+    })
+}
+
+/// The angle of the tangent point from `p` on the circle, reached turning in sense `sense`, and
+/// the tangent's planar length.
+fn tangent(p: &Vector3<f64>, r: f64, sense: f64) -> Option<(f64, f64)> {
+    let d = p.xy().norm();
+    if d < r * (1.0 - 1e-12) {
+        return None;
+    }
+    let d = if d <= r * (1.0 + 1e-12) { r } else { d };
+    let beta = (r / d).min(1.0).acos();
+    Some((
+        p.y.atan2(p.x) + sense * beta,
+        (d * d - r * r).max(0.0).sqrt(),
+    ))
+}
+
 /// The helix over the planar wrap `planar`.
 fn helix(p: &Vector3<f64>, s: &Vector3<f64>, r: f64, sense: f64, planar: Planar) -> CylinderWrap {
     let l = planar.a + r * planar.delta + planar.b;

@@ -280,7 +280,7 @@ pub fn walk(
         walk.segment(ov.body, &h, sb, s, &ov.dir_to_ground(&w.e_s));
     }
     PathFlags {
-        half_turn_margin: su.margin.get().min(sv.margin.get()),
+        switch_margin: su.margin.get().min(sv.margin.get()),
         out_of_order,
         inside_obstacle: su.r.shrunk() || sv.r.shrunk(),
         in_contact: lu.wrap.is_some() || lv.wrap.is_some(),

@@ -33,10 +33,11 @@ pub struct PathFlags {
     pub inside_obstacle: bool,
     /// Whether the path touches its obstacle at this pose.
     pub in_contact: bool,
-    /// How close the path's contact decisions came to a cylinder's half-turn switch, rad
-    /// (`cylinder::planar_decision`; infinite when no decision has one): the length may jump
-    /// only where this reaches zero.
-    pub half_turn_margin: f64,
+    /// How close the path's contact decisions came to a switch of their rule: a cylinder's
+    /// half-turn, rad (`cylinder::planar_decision`), or a stub's path reaching an edge of its
+    /// admissibility, relative to the radius (`stub::decide`); infinite when no decision has one.
+    /// The length may jump only where this reaches zero.
+    pub switch_margin: f64,
     /// A double cylinder's path would have to meet V before U, which its order cannot route
     /// (`double_cylinder::choose`): the length may jump where this changes.
     pub out_of_order: bool,
@@ -47,7 +48,7 @@ impl Default for PathFlags {
         PathFlags {
             inside_obstacle: false,
             in_contact: false,
-            half_turn_margin: f64::INFINITY,
+            switch_margin: f64::INFINITY,
             out_of_order: false,
         }
     }
@@ -191,7 +192,7 @@ pub fn evaluate(
                 let f = wrap_segment(&mut walk, frames, obstacle, a.body, &prev, b.body, &next);
                 flags.inside_obstacle |= f.inside_obstacle;
                 flags.in_contact |= f.in_contact;
-                flags.half_turn_margin = flags.half_turn_margin.min(f.half_turn_margin);
+                flags.switch_margin = flags.switch_margin.min(f.switch_margin);
                 flags.out_of_order |= f.out_of_order;
             }
             _ => {
@@ -276,7 +277,7 @@ fn wrap_segment(
     let radius = Radius::new(shape, model_radius, &lp, &ls);
     let r = radius.radius;
     // An obstacle shrunk to nothing (an end on its axis or centre) leaves the straight line.
-    let (wrapped, half_turn_margin) = if r <= model_radius * 1e-12 {
+    let (wrapped, switch_margin) = if r <= model_radius * 1e-12 {
         (None, f64::INFINITY)
     } else {
         match obstacle {
@@ -288,17 +289,17 @@ fn wrap_segment(
                 sphere::wrap(&lp, &ls, r).map(Wrapped::Sphere),
                 f64::INFINITY,
             ),
-            Obstacle::Stub { sense, .. } => (
-                stub::wrap(&lp, &ls, r, *sense).map(Wrapped::Stub),
-                stub::half_turn_margin(&lp, &ls, r, *sense),
-            ),
+            Obstacle::Stub { sense, .. } => {
+                let (w, margin) = stub::decide(&lp, &ls, r, *sense);
+                (w.map(Wrapped::Stub), margin)
+            }
             Obstacle::DoubleCylinder { .. } => unreachable!("handled above"),
         }
     };
     let flags = PathFlags {
         inside_obstacle: radius.shrunk(),
         in_contact: wrapped.is_some(),
-        half_turn_margin,
+        switch_margin,
         out_of_order: false,
     };
     let Some(w) = wrapped else {
