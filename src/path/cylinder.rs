@@ -44,21 +44,9 @@ pub fn planar_decision(
     r: f64,
     sense: f64,
 ) -> (Option<Planar>, f64) {
-    // An end point on the surface (to rounding) is on it, not inside: a seam or contact point
-    // handed in by a composite obstacle.
-    let on = r * (1.0 - 1e-12);
-    let (dp, ds) = (p.norm(), s.norm());
-    if dp < on || ds < on {
+    let (Some((phi_q, a)), Some((phi_t, b))) = (tangent(p, r, sense), tangent(s, r, -sense)) else {
         return (None, f64::INFINITY);
-    }
-    // Snapped onto the surface there: acos(r/d) near d = r turns a rounding error of 1e-16 in d
-    // into 1e-8 rad of tangent angle, which moved a stub's seam point off both its pieces.
-    let snap = |d: f64| if d <= r * (1.0 + 1e-12) { r } else { d };
-    let (dp, ds) = (snap(dp), snap(ds));
-    let beta_p = (r / dp).min(1.0).acos();
-    let beta_s = (r / ds).min(1.0).acos();
-    let phi_q = p.y.atan2(p.x) + sense * beta_p;
-    let phi_t = s.y.atan2(s.x) - sense * beta_s;
+    };
     let delta = (sense * (phi_t - phi_q)).rem_euclid(TAU);
     if delta <= 0.0 || delta >= PI {
         let clears = super::segment::nearest_to_origin(&p, &s).norm() >= r;
@@ -72,8 +60,6 @@ pub fn planar_decision(
         };
         return (None, margin);
     }
-    let a = (dp * dp - r * r).max(0.0).sqrt();
-    let b = (ds * ds - r * r).max(0.0).sqrt();
     (Some(Planar { phi_q, delta, a, b }), PI - delta)
 }
 
@@ -121,7 +107,7 @@ pub fn helix_onto(
     r: f64,
     sense: f64,
 ) -> Option<CylinderWrap> {
-    let (phi_q, a) = tangent(p, r, sense)?;
+    let (phi_q, a) = tangent(p.xy(), r, sense)?;
     let phi_x = phi_q + sense * delta;
     let x = Vector3::new(r * phi_x.cos(), r * phi_x.sin(), z);
     (a + r * delta > 0.0).then(|| {
@@ -143,7 +129,7 @@ pub fn helix_onto(
 /// The helix to `s` from the surface point at height `z`, Δ = `delta` before the tangent point
 /// from `s` in sense `sense`.
 pub fn helix_off(delta: f64, z: f64, s: &Vector3<f64>, r: f64, sense: f64) -> Option<CylinderWrap> {
-    let (phi_t, b) = tangent(s, r, -sense)?;
+    let (phi_t, b) = tangent(s.xy(), r, -sense)?;
     let phi_q = phi_t - sense * delta;
     let x = Vector3::new(r * phi_q.cos(), r * phi_q.sin(), z);
     (b + r * delta > 0.0).then(|| {
@@ -163,9 +149,13 @@ pub fn helix_off(delta: f64, z: f64, s: &Vector3<f64>, r: f64, sense: f64) -> Op
 }
 
 /// The angle of the tangent point from `p` on the circle, reached turning in sense `sense`, and
-/// the tangent's planar length.
-fn tangent(p: &Vector3<f64>, r: f64, sense: f64) -> Option<(f64, f64)> {
-    let d = p.xy().norm();
+/// the tangent's planar length; `None` when `p` is inside the radius.
+fn tangent(p: Vector2<f64>, r: f64, sense: f64) -> Option<(f64, f64)> {
+    // An end point on the surface (to rounding) is on it, not inside: a seam or contact point
+    // handed in by a composite obstacle. It is snapped onto the surface: acos(r/d) near d = r
+    // turns a rounding error of 1e-16 in d into 1e-8 rad of tangent angle, which moved a stub's
+    // seam point off both its pieces.
+    let d = p.norm();
     if d < r * (1.0 - 1e-12) {
         return None;
     }
