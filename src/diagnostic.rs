@@ -96,6 +96,13 @@ impl Diagnostics {
         self.items.iter().any(|d| d.severity == Severity::Error)
     }
 
+    /// Whether an error was added after the first `before` items.
+    pub fn has_errors_since(&self, before: usize) -> bool {
+        self.items[before..]
+            .iter()
+            .any(|d| d.severity == Severity::Error)
+    }
+
     pub fn extend(&mut self, other: Diagnostics) {
         self.items.extend(other.items);
     }

@@ -7,8 +7,9 @@
 //! renamed into place, a replaced one kept aside until all are in, so a failure part way puts
 //! every pre-existing file back. A staged output that is not committed is removed when the
 //! `Outputs` is dropped, and by `remove_staged_and_exit` (the command line's SIGINT/SIGTERM
-//! handler), which waits for a staging or commit under way to finish, so an interrupted command
-//! leaves its outputs complete or absent and no temporary file behind.
+//! handler), which stops any child process filling a staged folder and waits for a staging or
+//! commit under way to finish, so an interrupted command leaves its outputs complete or absent
+//! and no temporary file behind.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -17,6 +18,11 @@ use std::sync::Mutex;
 /// Temporary files and folders staged and not yet committed or removed, for
 /// `remove_staged_and_exit`. Held while an output is staged and for the whole of a commit.
 static STAGED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Child processes filling staged folders (`Outputs::stage_directory_by`), each with its key:
+/// `remove_staged_and_exit` stops them before it removes their folders.
+static CHILDREN: Mutex<Vec<(usize, std::process::Child)>> = Mutex::new(Vec::new());
+static NEXT_CHILD: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
@@ -60,6 +66,68 @@ pub struct Outputs {
 
 fn lock() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
     STAGED.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+fn children() -> std::sync::MutexGuard<'static, Vec<(usize, std::process::Child)>> {
+    CHILDREN.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Runs `command` to its end with its output captured, registered so that an interruption
+/// stops it first. It is polled rather than waited on, so the register is never held for long.
+fn run_registered(command: &mut std::process::Command) -> std::io::Result<std::process::Output> {
+    use std::io::Read;
+    use std::process::Stdio;
+    command
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let key = NEXT_CHILD.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let (stdout, stderr) = {
+        // Spawned under the register's lock, so an interruption cannot miss it.
+        let mut register = children();
+        let mut child = command.spawn()?;
+        let drain = |pipe: Option<Box<dyn Read + Send>>| {
+            std::thread::spawn(move || {
+                let mut bytes = Vec::new();
+                if let Some(mut p) = pipe {
+                    let _ = p.read_to_end(&mut bytes);
+                }
+                bytes
+            })
+        };
+        let out = drain(
+            child
+                .stdout
+                .take()
+                .map(|p| Box::new(p) as Box<dyn Read + Send>),
+        );
+        let err = drain(
+            child
+                .stderr
+                .take()
+                .map(|p| Box::new(p) as Box<dyn Read + Send>),
+        );
+        register.push((key, child));
+        (out, err)
+    };
+    let status = loop {
+        {
+            let mut register = children();
+            let Some(i) = register.iter().position(|(k, _)| *k == key) else {
+                return Err(std::io::Error::other("the child process was stopped"));
+            };
+            if let Some(status) = register[i].1.try_wait()? {
+                register.remove(i);
+                break status;
+            }
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    Ok(std::process::Output {
+        status,
+        stdout: stdout.join().unwrap_or_default(),
+        stderr: stderr.join().unwrap_or_default(),
+    })
 }
 
 /// The file `path` names, links resolved; for a path that does not exist yet, its folder's
@@ -213,6 +281,37 @@ impl Outputs {
         })
     }
 
+    /// Stages a folder at `path` (checked first) filled by `command`, run to its end with the
+    /// folder as its working directory and its output captured, then by `finish` (given the
+    /// folder and that output). An interruption stops the command and removes the folder.
+    pub fn stage_directory_by(
+        &mut self,
+        path: &Path,
+        command: &mut std::process::Command,
+        finish: impl FnOnce(&Path, &std::process::Output) -> std::io::Result<()>,
+    ) -> Result<std::process::Output, OutputError> {
+        let target = self.check_directory(path)?;
+        let temporary = beside(&target, "tmp", self.staged.len());
+        let failed = |source| OutputError::Write {
+            path: path.to_path_buf(),
+            source,
+        };
+        {
+            let mut live = lock();
+            live.push(temporary.clone());
+            self.staged.push(Staged {
+                temporary: temporary.clone(),
+                target,
+            });
+            std::fs::create_dir(&temporary).map_err(failed)?;
+        }
+        let output = run_registered(command.current_dir(&temporary)).map_err(failed)?;
+        // Under the lock, so an interruption removes the folder whole.
+        let _live = lock();
+        finish(&temporary, &output).map_err(failed)?;
+        Ok(output)
+    }
+
     /// Registers a temporary beside `target` and makes it with `write`, both under the lock, so
     /// an interruption removes it whole.
     fn stage(
@@ -308,6 +407,12 @@ impl Drop for Outputs {
 /// It waits for a staging or a commit under way to finish, and exits still holding the lock, so
 /// nothing is staged or committed after it.
 pub fn remove_staged_and_exit(code: i32) -> ! {
+    // Child processes first, so that none writes into a folder after it is removed.
+    let mut register = children();
+    for (_, child) in register.iter_mut() {
+        let _ = child.kill();
+        let _ = child.wait();
+    }
     let mut live = lock();
     for p in live.drain(..) {
         remove(&p);

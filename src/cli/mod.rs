@@ -4,6 +4,7 @@
 mod export;
 mod export_params;
 mod fit;
+mod fit_batch;
 mod import;
 mod inspect;
 mod report;
@@ -40,6 +41,9 @@ enum Command {
     /// Fit every muscle's Lom and Lst to the measured strengths; write the model back with only
     /// those numbers changed.
     Fit(fit::Args),
+    /// Fit many models, one per row of a jobs table, in parallel; write each job's fitted model
+    /// and JSON in its own folder and a summary.csv.
+    FitBatch(fit_batch::Args),
     /// Write the model for other tools: OpenSim 4.6 .osim, JSON, or a CSV of the muscle
     /// parameters.
     Export(export::Args),
@@ -65,6 +69,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Import(a) => import::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Fit(a) => fit::run(a),
+        Command::FitBatch(a) => fit_batch::run(a),
         Command::Export(a) => export::run(a),
         Command::ExportParams(a) => export_params::run(a),
         Command::Report(a) => report::run(a),

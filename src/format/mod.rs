@@ -2,6 +2,7 @@
 //! patch. See `docs/format.md`.
 
 pub mod document;
+pub mod jobs;
 pub mod patch;
 pub mod poses;
 pub mod read;

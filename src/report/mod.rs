@@ -1,6 +1,7 @@
 //! Results for people and scripts: the simulation's and the fit's JSON, CSV and thesis-format
 //! tables, the HTML report and its figures, and the files of a report directory.
 
+pub mod batch;
 pub mod directory;
 pub mod figures;
 pub mod fit;
