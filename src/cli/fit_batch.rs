@@ -8,7 +8,6 @@ use model_tool::format::jobs::{Job, read_jobs, shard};
 use model_tool::output::Outputs;
 use model_tool::report::batch::{Input, JobRecord, Status, figures, summary_csv};
 use model_tool::report::provenance::sha256_hex;
-use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -301,52 +300,69 @@ pub fn run(args: Args) -> ExitCode {
     };
     let bar = progress_bar(mine.len());
     let failed = std::sync::atomic::AtomicUsize::new(0);
-    let results: Vec<JobRecord> = pool.install(|| {
-        mine.par_iter()
-            .map(|&(order, job)| {
-                let folder = outdir.join(&job.subject);
-                let at = |e: String| {
-                    let (line, _) = source.line_col(job.at);
-                    format!("{}:{line}: job '{}': {e}", jobs_path.display(), job.subject)
-                };
-                let record = match prepare(&args, base, order, job).map_err(at) {
-                    Ok(ready) => match done_before(&folder, &ready) {
-                        Some(r) => {
-                            eprintln!("{}: done before with these inputs; kept", job.subject);
-                            Ok(r)
-                        }
-                        None => run_job(outdir, &ready),
-                    },
-                    Err(e) => Err(e),
-                };
-                let record = record.unwrap_or_else(|error| {
-                    let r = failed_record(order, job, error);
-                    // Its folder holds its record, for --summarise.
-                    let text = serde_json::to_string_pretty(&r).unwrap_or_default() + "\n";
-                    let mut outputs = Outputs::new(&[]);
-                    if outputs
-                        .stage_directory(&folder, &[("job.json".into(), text)])
-                        .and_then(|()| outputs.commit().map(|_| ()))
-                        .is_err()
-                    {
-                        eprintln!("{}: cannot write the job's record", folder.display());
-                    }
-                    r
-                });
-                if record.status != Status::Fitted {
-                    failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    // Each thread takes the next job in the table's order when it is free (list scheduling):
+    // a pool's halving split could leave one thread the long jobs at the end.
+    let one = |&(order, job): &(usize, &Job)| -> JobRecord {
+        let folder = outdir.join(&job.subject);
+        let at = |e: String| {
+            let (line, _) = source.line_col(job.at);
+            format!("{}:{line}: job '{}': {e}", jobs_path.display(), job.subject)
+        };
+        let record = match prepare(&args, base, order, job).map_err(at) {
+            Ok(ready) => match done_before(&folder, &ready) {
+                Some(r) => {
+                    eprintln!("{}: done before with these inputs; kept", job.subject);
+                    Ok(r)
                 }
-                if let Some(bar) = &bar {
-                    bar.inc(1);
-                    bar.set_message(format!(
-                        "{} not fitted",
-                        failed.load(std::sync::atomic::Ordering::Relaxed)
-                    ));
+                None => run_job(outdir, &ready),
+            },
+            Err(e) => Err(e),
+        };
+        let record = record.unwrap_or_else(|error| {
+            let r = failed_record(order, job, error);
+            // Its folder holds its record, for --summarise.
+            let text = serde_json::to_string_pretty(&r).unwrap_or_default() + "\n";
+            let mut outputs = Outputs::new(&[]);
+            if outputs
+                .stage_directory(&folder, &[("job.json".into(), text)])
+                .and_then(|()| outputs.commit().map(|_| ()))
+                .is_err()
+            {
+                eprintln!("{}: cannot write the job's record", folder.display());
+            }
+            r
+        });
+        if record.status != Status::Fitted {
+            failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+        if let Some(bar) = &bar {
+            bar.inc(1);
+            bar.set_message(format!(
+                "{} not fitted",
+                failed.load(std::sync::atomic::Ordering::Relaxed)
+            ));
+        }
+        record
+    };
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let slots: Vec<std::sync::Mutex<Option<JobRecord>>> =
+        mine.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    pool.scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|_| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(item) = mine.get(i) else { break };
+                    let record = one(item);
+                    *slots[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(record);
                 }
-                record
-            })
-            .collect()
+            });
+        }
     });
+    let results: Vec<JobRecord> = slots
+        .into_iter()
+        .filter_map(|s| s.into_inner().unwrap_or_else(|e| e.into_inner()))
+        .collect();
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
