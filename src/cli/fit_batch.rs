@@ -21,8 +21,8 @@ pub struct Args {
     #[arg(short, long, required_unless_present = "summarise")]
     output: Option<PathBuf>,
     /// Jobs run at once (default: the machine's cores).
-    #[arg(long)]
-    threads: Option<usize>,
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
     /// Run only the K-th of N slices of the jobs (every N-th job from the K-th, from 0), for a
     /// scheduler's job array; `--summarise` then writes the summary of all of them.
     #[arg(long, value_name = "K/N", value_parser = parse_shard)]
@@ -288,9 +288,10 @@ pub fn run(args: Args) -> ExitCode {
     let base = jobs_path.parent().unwrap_or(Path::new("."));
     let (k, n) = args.shard.unwrap_or((0, 1));
     let mine = shard(&jobs, k, n);
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads = args.threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        usize::from,
+    );
     let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
         Ok(p) => p,
         Err(e) => {
