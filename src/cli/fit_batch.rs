@@ -164,9 +164,24 @@ fn error_text(stderr: &[u8]) -> String {
     }
 }
 
+/// Why a job left no outputs of its own.
+enum Stopped {
+    /// Its fit was stopped by a signal (the batch's interruption reaching it first): nothing of
+    /// it is written, so a rerun does it again.
+    Interrupted,
+    /// It could not be run or committed; its folder holds the record of the failure.
+    Failed(String),
+}
+
+/// Whether a fit ended by a signal: killed, or stopped by SIGINT/SIGTERM (exit 130).
+fn interrupted(status: &std::process::ExitStatus) -> bool {
+    status.code().is_none_or(|c| c == 130)
+}
+
 /// Runs one job in a staged folder and commits it: the fit's outputs and the job's record.
-fn run_job(outdir: &Path, ready: &Ready) -> Result<JobRecord, String> {
-    let exe = std::env::current_exe().map_err(|e| format!("cannot find model-tool: {e}"))?;
+fn run_job(outdir: &Path, ready: &Ready) -> Result<JobRecord, Stopped> {
+    let exe = std::env::current_exe()
+        .map_err(|e| Stopped::Failed(format!("cannot find model-tool: {e}")))?;
     let mut command = std::process::Command::new(exe);
     command.args(&ready.arguments);
     let started = std::time::Instant::now();
@@ -174,6 +189,12 @@ fn run_job(outdir: &Path, ready: &Ready) -> Result<JobRecord, String> {
     let mut record = None;
     outputs
         .stage_directory_by(&outdir.join(&ready.subject), &mut command, |folder, out| {
+            if interrupted(&out.status) {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::Interrupted,
+                    "the fit was interrupted",
+                ));
+            }
             let json: Option<serde_json::Value> = serde_json::from_slice(&out.stdout).ok();
             let f = json.as_ref().map(figures).unwrap_or_default();
             let converged = f.converged;
@@ -209,9 +230,18 @@ fn run_job(outdir: &Path, ready: &Ready) -> Result<JobRecord, String> {
             record = Some(r);
             Ok(())
         })
-        .map_err(|e| format!("error: {e}"))?;
-    outputs.commit().map_err(|e| format!("error: {e}"))?;
-    record.ok_or_else(|| "error: the job's record was not written".into())
+        .map_err(|e| match e {
+            model_tool::output::OutputError::Write { source, .. }
+                if source.kind() == std::io::ErrorKind::Interrupted =>
+            {
+                Stopped::Interrupted
+            }
+            e => Stopped::Failed(format!("error: {e}")),
+        })?;
+    outputs
+        .commit()
+        .map_err(|e| Stopped::Failed(format!("error: {e}")))?;
+    record.ok_or_else(|| Stopped::Failed("error: the job's record was not written".into()))
 }
 
 /// Every job record under `outdir`, in the jobs table's order.
@@ -309,7 +339,7 @@ pub fn run(args: Args) -> ExitCode {
             let (line, _) = source.line_col(job.at);
             format!("{}:{line}: job '{}': {e}", jobs_path.display(), job.subject)
         };
-        let record = match prepare(&args, base, order, job).map_err(at) {
+        let record = match prepare(&args, base, order, job).map_err(|e| Stopped::Failed(at(e))) {
             Ok(ready) => match done_before(&folder, &ready) {
                 Some(r) => {
                     eprintln!("{}: done before with these inputs; kept", job.subject);
@@ -319,7 +349,13 @@ pub fn run(args: Args) -> ExitCode {
             },
             Err(e) => Err(e),
         };
-        let record = record.unwrap_or_else(|error| {
+        let record = record.unwrap_or_else(|stopped| {
+            let error = match stopped {
+                Stopped::Interrupted => {
+                    return failed_record(order, job, "the fit was interrupted".into());
+                }
+                Stopped::Failed(e) => e,
+            };
             let r = failed_record(order, job, error);
             // Its folder holds its record, for --summarise.
             let text = serde_json::to_string_pretty(&r).unwrap_or_default() + "\n";
