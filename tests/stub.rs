@@ -124,7 +124,7 @@ fn route(p: &Vector3<f64>, via: &Vector3<f64>, s: &Vector3<f64>, n: usize) -> Ve
 #[test]
 fn over_the_solid_the_stub_takes_the_taut_string() {
     let mut rng = Rng::new(3);
-    let mut checked = 0;
+    let (mut checked, mut largest_gap) = (0, 0.0f64);
     while checked < 40 {
         let (p, s) = (outside(&mut rng), outside(&mut rng));
         let sense = sense(&mut rng);
@@ -145,6 +145,7 @@ fn over_the_solid_the_stub_takes_the_taut_string() {
             .map(|bend| taut(route(&p, &(mid + bend), &s, 120)))
             .collect();
         let best = relaxed.iter().cloned().fold(f64::INFINITY, f64::min);
+        largest_gap = largest_gap.max((ours / best - 1.0).abs());
         assert!(
             ours <= best * (1.0 + 1e-4),
             "p={p:?} s={s:?} sense {sense}: stub {ours}, a string {best} ({relaxed:?})"
@@ -154,6 +155,9 @@ fn over_the_solid_the_stub_takes_the_taut_string() {
             "p={p:?} s={s:?} sense {sense}: stub {ours} shorter than any string {relaxed:?}"
         );
     }
+    println!(
+        "{checked} cases; the stub's path and the shortest string differ by at most {largest_gap:.1e} relative"
+    );
 }
 
 /// Turning both ends about the stub's axis turns the path with them: the length is the same to

@@ -102,8 +102,11 @@ fn prepare(args: &Args, base: &Path, order: usize, job: &Job) -> Result<Ready, S
         job.seed.unwrap_or(args.seed).to_string(),
     ];
     let method = job.method.clone().or_else(|| {
-        args.method
-            .and_then(|m| clap::ValueEnum::to_possible_value(&m).map(|v| v.get_name().to_string()))
+        args.method.map(|m| {
+            model_tool::format::document::Method::from(m)
+                .name()
+                .to_string()
+        })
     });
     let mut option = |name: &str, value: Option<String>| {
         if let Some(v) = value {

@@ -2,6 +2,7 @@
 //! `seed`, `exercises` and `method` (docs/cohorts.md). Paths are as written; the command resolves
 //! relative ones against the table's folder.
 
+use super::document::Method;
 use super::table::{self, read_table};
 use crate::diagnostic::{Diagnostics, SourceFile, Span};
 
@@ -23,7 +24,6 @@ pub struct Job {
 }
 
 const COLUMNS: [&str; 6] = ["subject", "model", "targets", "seed", "exercises", "method"];
-const METHODS: [&str; 2] = ["thesis", "static"];
 
 /// A subject name is a folder name on every system: letters, digits, `_`, `-` and `.`, not
 /// starting with `.` (the batch's own temporary folders do).
@@ -98,13 +98,13 @@ pub fn read_jobs(source: &SourceFile, diags: &mut Diagnostics) -> Option<Vec<Job
             }
         });
         let method = optional(cme).map(|x| {
-            if !METHODS.contains(&x.text.as_str()) {
+            if !Method::NAMES.contains(&x.text.as_str()) {
                 diags.error(
                     Span::at(x.at),
                     format!(
                         "column 'method': '{}'; {}",
                         x.text,
-                        crate::diagnostic::expected_one_of(&x.text, &METHODS)
+                        crate::diagnostic::expected_one_of(&x.text, &Method::NAMES)
                     ),
                 );
             }
