@@ -20,7 +20,7 @@ fn run(options: &Options) -> f64 {
         &all,
         false,
         options,
-        &mut |_| {},
+        &|_| {},
     )
     .unwrap();
     f.fitted.total_abs_error_pct()
@@ -122,7 +122,7 @@ fn fit_all_12_static_default(bencher: divan::Bencher) {
             &all,
             false,
             &options,
-            &mut |_| {},
+            &|_| {},
         )
         .unwrap()
         .fitted

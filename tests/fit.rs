@@ -11,7 +11,7 @@ use model_tool::simulation::{Simulation, error_pct};
 
 fn run(m: &Model, fitted: &[usize]) -> Fit {
     let t = common::garner_shim_targets(m);
-    let f = fit(m, &t, fitted, false, &Options::default(), &mut |_| {}).unwrap();
+    let f = fit(m, &t, fitted, false, &Options::default(), &|_| {}).unwrap();
     let fitted_total: f64 = fitted
         .iter()
         .map(|&i| error_pct(&f.fitted.exercises[i]).abs())
@@ -179,7 +179,7 @@ fn the_rescaled_start_scales_each_muscle_by_its_musculotendon_length_ratio() {
         ..Options::default()
     };
     let all: Vec<usize> = (0..12).collect();
-    let f = fit(&m, &t, &all, false, &options, &mut |_| {}).unwrap();
+    let f = fit(&m, &t, &all, false, &options, &|_| {}).unwrap();
     let r = f.rescaling.as_ref().unwrap();
     let mut widest = (0.0f64, 0);
     for (i, muscle) in m.muscles.iter().enumerate() {

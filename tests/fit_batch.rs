@@ -63,10 +63,15 @@ fn without_times(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
                 v["seconds"] = serde_json::json!(0);
                 v.to_string()
             } else if name == "summary.csv" {
+                let seconds = text
+                    .lines()
+                    .next()
+                    .and_then(|h| h.split(',').position(|c| c == "seconds"))
+                    .unwrap();
                 text.lines()
                     .map(|l| {
                         let mut cells: Vec<&str> = l.split(',').collect();
-                        cells[7] = "";
+                        cells[seconds] = "";
                         cells.join(",") + "\n"
                     })
                     .collect()
@@ -351,4 +356,58 @@ fn an_interrupted_batch_leaves_complete_jobs_or_none() {
         }
     }
     assert!(finished < 7, "no run was interrupted");
+}
+
+/// A `starts` column gives its job `fit --starts`; the summary counts each job's starts and
+/// what they leave undetermined.
+#[test]
+fn the_starts_column_reaches_its_fit_and_the_summary() {
+    let dir = common::test_dir("fit-batch-starts");
+    let jobs = jobs_table(&dir, 2);
+    let table: String = std::fs::read_to_string(&jobs)
+        .unwrap()
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            format!(
+                "{l},{}\n",
+                match i {
+                    0 => "starts",
+                    1 => "2",
+                    _ => "",
+                }
+            )
+        })
+        .collect();
+    std::fs::write(&jobs, table).unwrap();
+    let out = dir.join("out");
+    let o = batch(&[jobs.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let record = |s: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join(s).join("job.json")).unwrap())
+            .unwrap()
+    };
+    let fit = |s: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join(s).join("fit.json")).unwrap())
+            .unwrap()
+    };
+    let args = record("s01")["arguments"].clone();
+    let args: Vec<&str> = args
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_str().unwrap())
+        .collect();
+    assert!(args.windows(2).any(|w| w == ["--starts", "2"]), "{args:?}");
+    assert_eq!(fit("s01")["starts"]["count"], 2);
+    assert_eq!(fit("s02")["starts"]["count"], 1);
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = summary.lines().map(|l| l.split(',').collect()).collect();
+    let column = |name: &str| rows[0].iter().position(|c| *c == name).unwrap();
+    let (starts, combinations) = (column("starts"), column("determined_combinations"));
+    assert_eq!((rows[1][starts], rows[2][starts]), ("2", "1"));
+    for (row, subject) in rows[1..].iter().zip(["s01", "s02"]) {
+        let reported = fit(subject)["identifiability"]["determined_combinations"].clone();
+        assert_eq!(row[combinations], reported.to_string(), "{summary}");
+    }
 }

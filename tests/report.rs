@@ -145,6 +145,7 @@ fn the_figures_draw_the_simulations_values() {
             simulation: &s,
         }],
         None,
+        "",
     )
     .unwrap();
     assert_eq!(files[0].0, "index.html");

@@ -400,6 +400,7 @@ fn a_static_fit_lowers_the_error_and_changes_only_the_muscle_parameters() {
     assert_eq!(
         files,
         [
+            "determination.svg",
             "exercises.csv",
             "fit.json",
             "fit.txt",

@@ -53,6 +53,11 @@ pub struct Args {
     /// kicked by up to ±15 %.
     #[arg(long, default_value_t = Options::default().restarts)]
     restarts: usize,
+    /// Whole searches: the first from the model's values, the others (in parallel) from draws
+    /// with every parameter moved by up to ±30 %; the best is kept, and the spread of those
+    /// within 1 % of its cost says which parameters the measurements determine.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]
+    starts: u16,
     /// Seed of the kicks: the same seed gives the same fit, byte for byte.
     #[arg(long, default_value_t = Options::default().seed)]
     seed: u64,
@@ -159,6 +164,7 @@ pub fn run(args: Args) -> ExitCode {
     };
     let mut options = Options {
         restarts: args.restarts,
+        starts: usize::from(args.starts),
         seed: args.seed,
         parameters,
         start,
@@ -179,9 +185,15 @@ pub fn run(args: Args) -> ExitCode {
         );
         return ExitCode::from(EXIT_USAGE);
     }
-    let bar = progress_bar(options.restarts + 1);
-    let mut report_progress = |p: Progress| {
+    let bar = progress_bar(options.restarts + 1, options.starts);
+    let report_progress = |p: Progress| {
         if let Some(bar) = &bar {
+            if p.starts > 1 {
+                bar.set_length(p.starts as u64);
+                bar.set_position(p.starts_done as u64);
+                bar.set_message(format!("best Σ|error| {:.1} %", p.best_total_abs_error_pct));
+                return;
+            }
             bar.set_length(p.runs as u64);
             bar.set_position(p.run as u64 + 1);
             bar.set_message(format!(
@@ -198,7 +210,7 @@ pub fn run(args: Args) -> ExitCode {
             &fitted,
             args.gravity,
             &options,
-            &mut report_progress,
+            &report_progress,
         );
         let (fit, provenance) = match finished(result, &bar, &read, &args, &inputs, "static") {
             Ok(f) => f,
@@ -240,7 +252,7 @@ pub fn run(args: Args) -> ExitCode {
         &fitted,
         args.gravity,
         &options,
-        &mut report_progress,
+        &report_progress,
     );
     let (fit, provenance) = match finished(result, &bar, &read, &args, &inputs, "thesis") {
         Ok(f) => f,
@@ -361,6 +373,8 @@ fn method_options<S>(
         "fitted_exercises": fit.fitted_exercises.iter().map(|&i| targets[i].exercise.clone()).collect::<Vec<_>>(),
         "params": o.parameters.iter().map(|p| p.symbol()).collect::<Vec<_>>(),
         "restarts": o.restarts,
+        "starts": o.starts,
+        "start_spread": model_tool::fit::START_SPREAD,
         "seed": o.seed,
         "kick": o.kick,
         "max_iterations": o.solver.max_iterations,
@@ -410,16 +424,23 @@ fn unconverged<S>(fit: &model_tool::fit::Fit<S>, error: f64, written: bool) -> S
     )
 }
 
-/// A bar on stderr counting the solver runs, when stderr is a terminal.
-fn progress_bar(runs: usize) -> Option<indicatif::ProgressBar> {
+/// A bar on stderr counting the solver runs (with several starts, the starts finished), when
+/// stderr is a terminal.
+fn progress_bar(runs: usize, starts: usize) -> Option<indicatif::ProgressBar> {
     use std::io::IsTerminal;
     if !std::io::stderr().is_terminal() {
         return None;
     }
-    let bar = indicatif::ProgressBar::new(runs as u64);
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("fit {bar:30} run {pos}/{len} {msg} [{elapsed}]")
-    {
+    let (length, template) = if starts > 1 {
+        (
+            starts,
+            "fit {bar:30} starts done {pos}/{len} {msg} [{elapsed}, ETA {eta}]",
+        )
+    } else {
+        (runs, "fit {bar:30} run {pos}/{len} {msg} [{elapsed}]")
+    };
+    let bar = indicatif::ProgressBar::new(length as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(template) {
         bar.set_style(style);
     }
     Some(bar)

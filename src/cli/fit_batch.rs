@@ -13,7 +13,7 @@ use std::process::ExitCode;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The jobs: subject,model,targets[,seed][,exercises][,method]; relative paths are taken
+    /// The jobs: subject,model,targets[,seed][,starts][,exercises][,method]; relative paths are taken
     /// from the table's folder.
     #[arg(required_unless_present = "summarise")]
     jobs: Option<PathBuf>,
@@ -33,6 +33,9 @@ pub struct Args {
     /// `fit --seed` for the jobs without a seed.
     #[arg(long, default_value_t = model_tool::fit::Options::default().seed)]
     seed: u64,
+    /// `fit --starts` for the jobs without their own.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    starts: Option<u16>,
     /// `fit --exercises` for the jobs without their own.
     #[arg(long)]
     exercises: Option<String>,
@@ -119,6 +122,10 @@ fn prepare(args: &Args, base: &Path, order: usize, job: &Job) -> Result<Ready, S
         job.exercises.clone().or(args.exercises.clone()),
     );
     option("--method", method);
+    option(
+        "--starts",
+        job.starts.or(args.starts).map(|v| v.to_string()),
+    );
     option("--restarts", args.restarts.map(|v| v.to_string()));
     option(
         "--max-iterations",
@@ -181,12 +188,15 @@ fn interrupted(status: &std::process::ExitStatus) -> bool {
     status.code().is_none_or(|c| c == 130)
 }
 
-/// Runs one job in a staged folder and commits it: the fit's outputs and the job's record.
-fn run_job(outdir: &Path, ready: &Ready) -> Result<JobRecord, Stopped> {
+/// Runs one job in a staged folder and commits it: the fit's outputs and the job's record. The
+/// fit runs its starts on `cores` threads (its outputs do not depend on how many).
+fn run_job(outdir: &Path, ready: &Ready, cores: usize) -> Result<JobRecord, Stopped> {
     let exe = std::env::current_exe()
         .map_err(|e| Stopped::Failed(format!("cannot find model-tool: {e}")))?;
     let mut command = std::process::Command::new(exe);
-    command.args(&ready.arguments);
+    command
+        .args(&ready.arguments)
+        .env("RAYON_NUM_THREADS", cores.to_string());
     let started = std::time::Instant::now();
     let mut outputs = Outputs::new(&[]);
     let mut record = None;
@@ -225,6 +235,9 @@ fn run_job(outdir: &Path, ready: &Ready) -> Result<JobRecord, Stopped> {
                 converged,
                 on_bound: f.on_bound,
                 iterations: f.iterations,
+                starts: f.starts,
+                not_determined: f.not_determined,
+                determined_combinations: f.determined_combinations,
                 seconds: started.elapsed().as_secs_f64(),
                 error: (status == Status::Failed).then(|| error_text(&out.stderr)),
             };
@@ -332,6 +345,9 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(EXIT_USAGE);
         }
     };
+    // The jobs running at once share the machine's cores for their starts.
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores_each = (cores / threads).max(1);
     let bar = progress_bar(mine.len());
     let failed = std::sync::atomic::AtomicUsize::new(0);
     // Each thread takes the next job in the table's order when it is free (list scheduling):
@@ -348,7 +364,7 @@ pub fn run(args: Args) -> ExitCode {
                     eprintln!("{}: done before with these inputs; kept", job.subject);
                     Ok(r)
                 }
-                None => run_job(outdir, &ready),
+                None => run_job(outdir, &ready, cores_each),
             },
             Err(e) => Err(e),
         };
@@ -450,6 +466,9 @@ fn failed_record(order: usize, job: &Job, error: String) -> JobRecord {
         converged: None,
         on_bound: None,
         iterations: None,
+        starts: None,
+        not_determined: None,
+        determined_combinations: None,
         seconds: 0.0,
         error: Some(error),
     }

@@ -103,7 +103,7 @@ pub fn run(args: Args) -> ExitCode {
             .collect();
         let files = vec![(
             "index.html".to_string(),
-            static_html::index(&scenarios, Some(&provenance)),
+            static_html::index(&scenarios, Some(&provenance), ""),
         )];
         if let Err(e) = outputs.stage_directory(&args.output, &files) {
             eprintln!("error: {e}");
@@ -119,7 +119,7 @@ pub fn run(args: Args) -> ExitCode {
             simulation,
         })
         .collect();
-    let files = match html_files(&scenarios, Some(&provenance)) {
+    let files = match html_files(&scenarios, Some(&provenance), "") {
         Ok(files) => files,
         Err(e) => {
             eprintln!("error: {e}");

@@ -22,7 +22,7 @@ use local::Local;
 pub use maximum::ForceTables;
 use posture::{Nearest, NoPosture, Posture, PostureError};
 use slide::Slide;
-use std::cell::OnceCell;
+use std::sync::OnceLock;
 
 /// Gains smaller than this (N per N of muscle force) count as no effect: '-' in the thesis's
 /// Table 2, activation 0.
@@ -393,7 +393,7 @@ impl<'a> Simulator<'a> {
             target: target.clone(),
             protocol,
             coordinate: posture.family,
-            local: vec![OnceCell::new(); trace.points.len()],
+            local: vec![OnceLock::new(); trace.points.len()],
             trace,
             geometry,
         })
@@ -458,5 +458,5 @@ pub struct Family {
     pub geometry: Vec<Option<Geometry>>,
     /// Per traced point, the geometry between its neighbours as an interpolant: built the
     /// first time the point is a local maximum of the force, reused by every later search.
-    pub local: Vec<OnceCell<Local>>,
+    pub local: Vec<OnceLock<Local>>,
 }

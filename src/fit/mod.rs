@@ -9,7 +9,13 @@
 //! polish (unkicked runs from there until one converges). The cost has kinks where an
 //! exercise's winning posture switches between local maxima of its family, and a local solver
 //! stalls at them; the kicks get it past (docs/fit.md has the figures).
+//!
+//! With `starts` above 1 the whole search runs again from further starts, each the model's
+//! values with every parameter moved by a uniform random factor within ±START_SPREAD (each
+//! start its own seeded stream), in parallel; the best is kept, and the spread of the others
+//! shows which parameters the measurements leave free (`identifiability.rs`).
 
+pub mod identifiability;
 pub mod objective;
 pub mod rescale;
 pub mod selection;
@@ -27,9 +33,12 @@ use crate::numeric::bounded_lm::{Outcome, Settings, minimize};
 use crate::numeric::random::XorShift;
 use crate::simulation::{Simulation, SimulationError};
 use crate::static_simulation::StaticSimulation;
+use identifiability::{Identifiability, Spreads, identifiability, spreads};
 use nalgebra::{DMatrix, DVector};
 use objective::{Variable, residuals, set, values, variables};
+use rayon::prelude::*;
 use rescale::{Rescaling, Start, ratios, start_values};
+use std::sync::Mutex;
 
 /// The polish's iteration budget, in multiples of a run's (seed 4's all-12 polish needs 1277).
 pub const POLISH_BUDGET: usize = 40;
@@ -39,6 +48,9 @@ pub const POLISH_BUDGET: usize = 40;
 pub const POLISH_SEGMENT: usize = 5;
 /// Draws of a restart's kick before a start that cannot be simulated is kept as the run.
 pub const KICK_DRAWS: usize = 8;
+/// Largest relative change of a parameter in a further start's draw: twice a restart's kick,
+/// so that the starts reach basins the restarts of one search do not.
+pub const START_SPREAD: f64 = 0.3;
 
 /// How to fit.
 #[derive(Clone, Debug, PartialEq)]
@@ -53,6 +65,8 @@ pub struct Options {
     pub parameters: Vec<MuscleParameter>,
     /// Where the first run starts.
     pub start: Start,
+    /// Whole searches, the first from `start`, the others from draws around it (at least 1).
+    pub starts: usize,
 }
 
 impl Default for Options {
@@ -69,6 +83,7 @@ impl Default for Options {
             kick: 0.15,
             parameters: MuscleParameter::ALL.to_vec(),
             start: Start::Model,
+            starts: 1,
         }
     }
 }
@@ -82,9 +97,14 @@ pub struct Progress {
     pub runs: usize,
     /// Whether the run under way is a polish run.
     pub polishing: bool,
-    /// The best cost so far over all runs, and Σ|error %| over the fitted exercises there.
+    /// The best cost so far over all runs (of every start), and Σ|error %| over the fitted
+    /// exercises there.
     pub best_cost: f64,
     pub best_total_abs_error_pct: f64,
+    /// The start under way, how many there are, and how many have finished.
+    pub start: usize,
+    pub starts: usize,
+    pub starts_done: usize,
 }
 
 /// How the iterations of a fit were spent: the first run, the restarts, the polish.
@@ -111,11 +131,28 @@ pub struct Fit<S = Simulation> {
     /// The rescaled start, when the fit took one.
     pub rescaling: Option<Rescaling>,
     pub fitted: S,
-    /// The best run's outcome.
+    /// The best run's outcome (of the kept start).
     pub outcome: Outcome,
-    /// Every run's outcome, in order.
+    /// Every run's outcome, in order (of the kept start).
     pub runs: Vec<Outcome>,
     pub options: Options,
+    /// Every start's search, in order, and the one kept (the lowest cost; the first on a tie).
+    pub starts: Vec<StartRun>,
+    pub kept_start: usize,
+    /// The parameters' spread over the starts near the best.
+    pub spreads: Spreads,
+    /// The combinations the residuals determine at the optimum.
+    pub identifiability: Identifiability,
+}
+
+/// One start's whole search.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StartRun {
+    /// Its best run's outcome.
+    pub outcome: Outcome,
+    pub runs: Vec<Outcome>,
+    /// Σ|error %| over the fitted exercises at its best point (the objective's evaluation).
+    pub total_abs_error_pct: f64,
 }
 
 impl<S> Fit<S> {
@@ -151,7 +188,7 @@ pub fn fit(
     fitted: &[usize],
     gravity: bool,
     options: &Options,
-    progress: &mut dyn FnMut(Progress),
+    progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Fit, SimulationError> {
     let initial = Simulation::run(model, targets, gravity)?;
     let vars = fitted_variables(model, options);
@@ -177,35 +214,30 @@ pub fn fit(
         }
     };
     let first = values(&work, &vars);
-    let (outcome, runs) = search(
-        &first,
-        &vars,
-        options,
-        &mut |x| {
-            set(&mut work, &vars, x);
-            let exercises = evaluate(&work, &families, &ranges, gravity)?;
-            let (r, j) = residuals(&work, &exercises, &in_fit, &vars);
+    let (base, vars_, families_, ranges_, in_fit_) = (&work, &vars, &families, &ranges, &in_fit);
+    let evaluator = || -> Evaluate<'_> {
+        let (vars, ranges, in_fit) = (vars_, ranges_, in_fit_);
+        let mut work = base.clone();
+        // Each start its own copy: a family keeps the interpolants its searches build, and
+        // what a search finds depends (at rounding level) on which evaluation built them, so
+        // sharing them would let one start's timing change another's result.
+        let families = families_.clone();
+        Box::new(move |x: &[f64]| {
+            set(&mut work, vars, x);
+            let exercises = evaluate(&work, &families, ranges, gravity)?;
+            let (r, j) = residuals(&work, &exercises, in_fit, vars);
             let error = fitted
                 .iter()
                 .map(|&i| crate::simulation::error_pct(&exercises[i]).abs())
                 .sum();
             Ok((r, j, error))
-        },
-        progress,
-    )?;
-    set(&mut work, &vars, &outcome.x);
+        })
+    };
+    let searched = search_starts(&first, &vars, options, &evaluator, progress)?;
+    let mut work = work.clone();
+    set(&mut work, &vars, &searched.best().outcome.x);
     let simulated = Simulation::run(&work, targets, gravity)?;
-    Ok(Fit {
-        model: work,
-        variables: vars,
-        fitted_exercises: fitted.to_vec(),
-        initial,
-        rescaling,
-        fitted: simulated,
-        outcome,
-        runs,
-        options: options.clone(),
-    })
+    Ok(searched.into_fit(work, vars, fitted, initial, rescaling, simulated, options))
 }
 
 /// The variables of the parameter kinds `options` fits, of every muscle.
@@ -220,23 +252,192 @@ fn fitted_variables(model: &Model, options: &Options) -> Vec<Variable> {
 /// exercises, or why the model cannot be simulated there.
 type Evaluation = Result<(DVector<f64>, DMatrix<f64>, f64), SimulationError>;
 
-/// The runs of a fit from `first` (docs/method.md §7): the first run, the kicked restarts, and
-/// the polish when the best run stopped on its iteration limit. The best outcome and every
-/// run's; a point where the model cannot be simulated is a failed step, and when no evaluation
-/// succeeds the fit fails with the first one's error.
-fn search(
+/// The objective's evaluation with its own working state (one per start).
+type Evaluate<'a> = Box<dyn FnMut(&[f64]) -> Evaluation + 'a>;
+/// A fresh evaluation of the objective for each start.
+type Evaluator<'a> = dyn Fn() -> Evaluate<'a> + Sync + 'a;
+
+/// The starts' searches with what they show: the spreads and the optimum's combinations.
+struct Searched {
+    starts: Vec<StartRun>,
+    kept: usize,
+    spreads: Spreads,
+    identifiability: Identifiability,
+}
+
+impl Searched {
+    fn best(&self) -> &StartRun {
+        &self.starts[self.kept]
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn into_fit<S>(
+        self,
+        model: Model,
+        variables: Vec<Variable>,
+        fitted: &[usize],
+        initial: S,
+        rescaling: Option<Rescaling>,
+        simulated: S,
+        options: &Options,
+    ) -> Fit<S> {
+        let best = self.best().clone();
+        Fit {
+            model,
+            variables,
+            fitted_exercises: fitted.to_vec(),
+            initial,
+            rescaling,
+            fitted: simulated,
+            outcome: best.outcome,
+            runs: best.runs,
+            options: options.clone(),
+            starts: self.starts,
+            kept_start: self.kept,
+            spreads: self.spreads,
+            identifiability: self.identifiability,
+        }
+    }
+}
+
+/// The seed of start `k`'s stream: the fit's seed for the first, so that one start is the
+/// search as it always was.
+pub fn start_seed(seed: u64, k: usize) -> u64 {
+    seed ^ (k as u64).wrapping_mul(0xD1B5_4A32_D192_ED03)
+}
+
+/// `options.starts` whole searches, the first from `first`, the others from draws around it,
+/// run in parallel (each independent of the others and of the thread it runs on, so the
+/// result does not depend on the thread count); the one with the lowest cost is kept (the
+/// first on a tie), and one more evaluation at its optimum, by the start's own evaluation,
+/// gives the Jacobian whose singular values `identifiability` reports. The fit fails when the first start finds no point that
+/// can be simulated.
+fn search_starts(
     first: &[f64],
     vars: &[Variable],
     options: &Options,
+    evaluator: &Evaluator,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Searched, SimulationError> {
+    let starts = options.starts.max(1);
+    // (starts finished, best cost, Σ|error| there) over every start, for the progress.
+    let shared = Mutex::new((0usize, f64::INFINITY, f64::NAN));
+    type Started = (StartRun, Option<SimulationError>, Option<DMatrix<f64>>);
+    let results: Vec<Started> = (0..starts)
+        .into_par_iter()
+        .map(|k| {
+            let mut evaluate = evaluator();
+            let from = if k == 0 {
+                First::Point(first)
+            } else {
+                First::Drawn(first)
+            };
+            let report = |p: Progress| {
+                let mut s = shared.lock().unwrap_or_else(|e| e.into_inner());
+                if p.best_cost < s.1 {
+                    s.1 = p.best_cost;
+                    s.2 = p.best_total_abs_error_pct;
+                }
+                progress(Progress {
+                    best_cost: s.1,
+                    best_total_abs_error_pct: s.2,
+                    start: k,
+                    starts,
+                    starts_done: s.0,
+                    ..p
+                });
+            };
+            let (run, error) = search(
+                from,
+                start_seed(options.seed, k),
+                vars,
+                options,
+                &mut *evaluate,
+                &report,
+            );
+            let jacobian = run
+                .outcome
+                .cost
+                .is_finite()
+                .then(|| evaluate(&run.outcome.x).ok().map(|(_, j, _)| j))
+                .flatten();
+            shared.lock().unwrap_or_else(|e| e.into_inner()).0 += 1;
+            (run, error, jacobian)
+        })
+        .collect();
+    let mut runs = Vec::with_capacity(starts);
+    let mut jacobians = Vec::with_capacity(starts);
+    let mut first_error = None;
+    for (run, error, jacobian) in results {
+        if runs.is_empty() {
+            first_error = error;
+        }
+        runs.push(run);
+        jacobians.push(jacobian);
+    }
+    let mut kept = 0;
+    for (k, run) in runs.iter().enumerate() {
+        if run.outcome.cost < runs[kept].outcome.cost {
+            kept = k;
+        }
+    }
+    if !runs[kept].outcome.cost.is_finite()
+        && let Some(e) = first_error
+    {
+        return Err(e);
+    }
+    let costs: Vec<f64> = runs.iter().map(|r| r.outcome.cost).collect();
+    let points: Vec<Vec<f64>> = runs.iter().map(|r| r.outcome.x.clone()).collect();
+    let spreads = spreads(&costs, &points);
+    let x = &runs[kept].outcome.x;
+    let identifiability = match &jacobians[kept] {
+        Some(j) => identifiability(j, x, vars),
+        None => evaluator()(x).map(|(_, j, _)| identifiability(&j, x, vars))?,
+    };
+    Ok(Searched {
+        starts: runs,
+        kept,
+        spreads,
+        identifiability,
+    })
+}
+
+/// Where a search's first run starts.
+#[derive(Clone, Copy)]
+enum First<'a> {
+    /// Here.
+    Point(&'a [f64]),
+    /// At a draw around here, every parameter within ±START_SPREAD, drawn again (as a kick
+    /// is) while it cannot be simulated.
+    Drawn(&'a [f64]),
+}
+
+/// `x` with every variable moved by a uniform random factor within ±`spread`, kept in bounds.
+fn kicked(x: &[f64], vars: &[Variable], spread: f64, random: &mut XorShift) -> Vec<f64> {
+    x.iter()
+        .zip(vars.iter())
+        .map(|(x, v)| (x * (1.0 + spread * random.symmetric())).clamp(v.min, v.max))
+        .collect()
+}
+
+/// The runs of one search (docs/method.md §7): the first run, the kicked restarts (drawn from
+/// the stream of `seed`), and the polish when the best run stopped on its iteration limit. Its
+/// best outcome and every run's; a point where the model cannot be simulated is a failed step,
+/// and when no evaluation succeeds the first one's error comes with the (infinite-cost) result.
+fn search(
+    first: First,
+    seed: u64,
+    vars: &[Variable],
+    options: &Options,
     evaluate: &mut dyn FnMut(&[f64]) -> Evaluation,
-    progress: &mut dyn FnMut(Progress),
-) -> Result<(Outcome, Vec<Outcome>), SimulationError> {
+    progress: &dyn Fn(Progress),
+) -> (StartRun, Option<SimulationError>) {
     let mut first_error: Option<SimulationError> = None;
     let (lo, hi): (Vec<f64>, Vec<f64>) = vars.iter().map(|v| (v.min, v.max)).unzip();
     let runs_total = 1 + options.restarts;
     let mut best: Option<Outcome> = None;
     let mut runs: Vec<Outcome> = Vec::with_capacity(runs_total + 1);
-    let mut random = XorShift::new(options.seed);
+    let mut random = XorShift::new(seed);
     let mut best_error = f64::INFINITY;
     let mut solve = |start: &[f64], solver: Settings, run: usize, best_cost: f64| {
         let mut run_best = f64::INFINITY;
@@ -259,32 +460,30 @@ fn search(
                 polishing: run >= runs_total,
                 best_cost: best_cost.min(run_best),
                 best_total_abs_error_pct: best_error,
+                start: 0,
+                starts: 1,
+                starts_done: 0,
             });
             Some((r, j))
         })
     };
-    // The runs: the model's values (or the rescaled start), then the kicked restarts. A kick
-    // whose start cannot be simulated (under the static method, a family no posture holds) is
-    // drawn again, up to KICK_DRAWS times; its evaluation is counted in the run that follows.
+    // The runs: the first (from the model's values, the rescaled start or a draw), then the
+    // kicked restarts. A draw whose start cannot be simulated (under the static method, a
+    // family no posture holds) is drawn again, up to KICK_DRAWS times; its evaluation is
+    // counted in the run that follows.
     for run in 0..runs_total {
         let best_cost = best.as_ref().map_or(f64::INFINITY, |b| b.cost);
         let (mut draws, mut failed_evaluations) = (0, 0);
         let mut outcome = loop {
             draws += 1;
-            let start: Vec<f64> = match &best {
-                None => first.to_vec(),
-                Some(b) => {
-                    b.x.iter()
-                        .zip(vars.iter())
-                        .map(|(x, v)| {
-                            (x * (1.0 + options.kick * random.symmetric())).clamp(v.min, v.max)
-                        })
-                        .collect()
-                }
+            let (start, drawn) = match (&best, first) {
+                (None, First::Point(x)) => (x.to_vec(), false),
+                (None, First::Drawn(x)) => (kicked(x, vars, START_SPREAD, &mut random), true),
+                (Some(b), _) => (kicked(&b.x, vars, options.kick, &mut random), true),
             };
             let outcome = solve(&start, options.solver, run, best_cost);
             let start_failed = outcome.iterations == 0 && !outcome.cost.is_finite();
-            if best.is_none() || !start_failed || draws >= KICK_DRAWS {
+            if !drawn || !start_failed || draws >= KICK_DRAWS {
                 break outcome;
             }
             failed_evaluations += outcome.evaluations;
@@ -310,12 +509,15 @@ fn search(
         best = Some(outcome);
     }
     let best = best.expect("at least one run");
-    if !best.cost.is_finite()
-        && let Some(e) = first_error
-    {
-        return Err(e);
-    }
-    Ok((best, runs))
+    let error = (!best.cost.is_finite()).then_some(first_error).flatten();
+    (
+        StartRun {
+            outcome: best,
+            runs,
+            total_abs_error_pct: best_error,
+        },
+        error,
+    )
 }
 
 /// The fit under the static method: the same objective's shape and solver, each exercise's
@@ -327,23 +529,22 @@ pub fn fit_static(
     fitted: &[usize],
     gravity: bool,
     options: &Options,
-    progress: &mut dyn FnMut(Progress),
+    progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Fit<StaticSimulation>, SimulationError> {
     let initial = StaticSimulation::run(model, targets, gravity)?;
     let vars = fitted_variables(model, options);
     let families = statics::families(model, targets, gravity)?;
-    let mut hints = statics::Hints::new(&families);
     let in_fit: Vec<bool> = (0..targets.len()).map(|i| fitted.contains(&i)).collect();
-    let mut work = model.clone();
-    let first = values(&work, &vars);
-    let (outcome, runs) = search(
-        &first,
-        &vars,
-        options,
-        &mut |x| {
-            set(&mut work, &vars, x);
-            let peaks = statics::peaks(&work, &families, &mut hints)?;
-            let (r, j) = static_objective::residuals(&work, &peaks, &in_fit, &vars);
+    let first = values(model, &vars);
+    let (vars_, families_, in_fit_) = (&vars, &families, &in_fit);
+    let evaluator = || -> Evaluate<'_> {
+        let (vars, families, in_fit) = (vars_, families_, in_fit_);
+        let mut work = model.clone();
+        let mut hints = statics::Hints::new(families);
+        Box::new(move |x: &[f64]| {
+            set(&mut work, vars, x);
+            let peaks = statics::peaks(&work, families, &mut hints)?;
+            let (r, j) = static_objective::residuals(&work, &peaks, in_fit, vars);
             let error = fitted
                 .iter()
                 .map(|&i| {
@@ -352,22 +553,13 @@ pub fn fit_static(
                 })
                 .sum();
             Ok((r, j, error))
-        },
-        progress,
-    )?;
-    set(&mut work, &vars, &outcome.x);
+        })
+    };
+    let searched = search_starts(&first, &vars, options, &evaluator, progress)?;
+    let mut work = model.clone();
+    set(&mut work, &vars, &searched.best().outcome.x);
     let simulated = StaticSimulation::run(&work, targets, gravity)?;
-    Ok(Fit {
-        model: work,
-        variables: vars,
-        fitted_exercises: fitted.to_vec(),
-        initial,
-        rescaling: None,
-        fitted: simulated,
-        outcome,
-        runs,
-        options: options.clone(),
-    })
+    Ok(searched.into_fit(work, vars, fitted, initial, None, simulated, options))
 }
 
 /// Every family's maximum with `model`'s parameters: one evaluation of the objective's forces.
@@ -406,8 +598,9 @@ mod tests {
             ..Options::default()
         };
         let (mut calls, mut failures) = (0, 0);
-        let (best, runs) = search(
-            &[0.8],
+        let (best, error) = search(
+            First::Point(&[0.8]),
+            options.seed,
             &vars,
             &options,
             &mut |x| {
@@ -425,13 +618,66 @@ mod tests {
                 let j = DMatrix::from_element(1, 1, 1.0);
                 Ok((r, j, (x[0] - 1.0).abs() * 100.0))
             },
-            &mut |_| {},
-        )
-        .unwrap();
+            &|_| {},
+        );
+        assert!(error.is_none());
+        let runs = &best.runs;
         assert_eq!(runs.len(), 7);
         assert!(runs.iter().all(|r| r.cost.is_finite()), "{runs:?}");
         assert!(failures > 0, "no kick went upward");
         assert_eq!(runs.iter().map(|r| r.evaluations).sum::<usize>(), calls);
-        assert!(best.cost < 1e-20);
+        assert!(best.outcome.cost < 1e-20);
+    }
+
+    /// A known answer: residuals that see x₀ and x₁ only through their product (and x₂ by
+    /// itself). Every start reaches zero cost, so all are near the best; they agree on x₂ and on
+    /// x₀x₁ but not on x₀ or x₁ apart, which are flagged; at the optimum exactly one combination,
+    /// (ln x₀ − ln x₁)/√2, is undetermined.
+    #[test]
+    fn a_product_of_two_parameters_is_found_undetermined() {
+        let var = |muscle| Variable {
+            muscle,
+            kind: MuscleParameter::OptimalFiberLength,
+            min: 0.1,
+            max: 10.0,
+        };
+        let vars = [var(0), var(1), var(2)];
+        let options = Options {
+            restarts: 0,
+            starts: 8,
+            ..Options::default()
+        };
+        let evaluator = || -> Evaluate<'static> {
+            Box::new(|x: &[f64]| {
+                let r = DVector::from_vec(vec![x[0] * x[1] - 2.0, x[2] - 3.0]);
+                let j = DMatrix::from_row_slice(2, 3, &[x[1], x[0], 0.0, 0.0, 0.0, 1.0]);
+                Ok((r, j, 0.0))
+            })
+        };
+        let s = search_starts(&[1.0, 1.0, 1.0], &vars, &options, &evaluator, &|_| {}).unwrap();
+        assert_eq!(s.starts.len(), 8);
+        assert_eq!(s.spreads.near_best.len(), 8, "{:?}", s.starts);
+        for run in &s.starts {
+            let x = &run.outcome.x;
+            assert!(
+                (x[0] * x[1] - 2.0).abs() < 1e-6 && (x[2] - 3.0).abs() < 1e-6,
+                "{x:?}"
+            );
+        }
+        let determined: Vec<bool> = s
+            .spreads
+            .parameters
+            .iter()
+            .map(|p| p.determined())
+            .collect();
+        assert_eq!(determined, [false, false, true]);
+        let id = &s.identifiability;
+        assert_eq!(id.off_bound, [0, 1, 2]);
+        assert_eq!(id.determined, 2);
+        let null = &id.undetermined[0].components;
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert_eq!(null.len(), 2, "{null:?}");
+        assert!((null[0].1.abs() - h).abs() < 1e-9 && (null[1].1.abs() - h).abs() < 1e-9);
+        assert!(null[0].1 * null[1].1 < 0.0, "opposite signs: {null:?}");
     }
 }

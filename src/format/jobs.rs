@@ -1,5 +1,5 @@
 //! The jobs table of `fit-batch`: one row per fit, `subject,model,targets` and the optional
-//! `seed`, `exercises` and `method` (docs/cohorts.md). Paths are as written; the command resolves
+//! `seed`, `starts`, `exercises` and `method` (docs/cohorts.md). Paths are as written; the command resolves
 //! relative ones against the table's folder.
 
 use super::document::Method;
@@ -15,6 +15,8 @@ pub struct Job {
     pub targets: String,
     /// The fit's seed (`fit --seed`), if given.
     pub seed: Option<u64>,
+    /// The fit's starts (`fit --starts`, at least 1), if given.
+    pub starts: Option<u16>,
     /// The exercises that enter the objective (`fit --exercises`), if given.
     pub exercises: Option<String>,
     /// The exercise method (`fit --method`), if given: `thesis` or `static`.
@@ -23,7 +25,15 @@ pub struct Job {
     pub at: usize,
 }
 
-const COLUMNS: [&str; 6] = ["subject", "model", "targets", "seed", "exercises", "method"];
+const COLUMNS: [&str; 7] = [
+    "subject",
+    "model",
+    "targets",
+    "seed",
+    "starts",
+    "exercises",
+    "method",
+];
 
 /// A subject name is a folder name on every system: letters, digits, `_`, `-` and `.`, not
 /// starting with `.` (the batch's own temporary folders do).
@@ -44,7 +54,7 @@ pub fn read_jobs(source: &SourceFile, diags: &mut Diagnostics) -> Option<Vec<Job
             diags.error(
                 Span::at(0),
                 format!(
-                    "missing column '{required}'; a jobs file has subject,model,targets[,seed][,exercises][,method]"
+                    "missing column '{required}'; a jobs file has subject,model,targets[,seed][,starts][,exercises][,method]"
                 ),
             );
         }
@@ -57,7 +67,8 @@ pub fn read_jobs(source: &SourceFile, diags: &mut Diagnostics) -> Option<Vec<Job
         t.column("model")?,
         t.column("targets")?,
     );
-    let (cseed, cex, cme) = (t.column("seed"), t.column("exercises"), t.column("method"));
+    let (cseed, cstarts) = (t.column("seed"), t.column("starts"));
+    let (cex, cme) = (t.column("exercises"), t.column("method"));
     let mut out: Vec<Job> = Vec::new();
     for row in &t.rows {
         if row.fields.len() != t.header.len() {
@@ -97,6 +108,20 @@ pub fn read_jobs(source: &SourceFile, diags: &mut Diagnostics) -> Option<Vec<Job
                 None
             }
         });
+        let starts = optional(cstarts).and_then(|x| match x.text.parse::<u16>() {
+            Ok(v) if v >= 1 => Some(v),
+            _ => {
+                diags.error(
+                    Span::at(x.at),
+                    format!(
+                        "column 'starts': expected a whole number from 1 to {}, found '{}'",
+                        u16::MAX,
+                        x.text
+                    ),
+                );
+                None
+            }
+        });
         let method = optional(cme).map(|x| {
             if !Method::NAMES.contains(&x.text.as_str()) {
                 diags.error(
@@ -115,6 +140,7 @@ pub fn read_jobs(source: &SourceFile, diags: &mut Diagnostics) -> Option<Vec<Job
             model: f(cm).text.clone(),
             targets: f(ct).text.clone(),
             seed,
+            starts,
             exercises: optional(cex).map(|x| x.text.clone()),
             method,
             at: row.at,
@@ -154,11 +180,12 @@ mod tests {
     #[test]
     fn rows_with_and_without_the_optional_columns() {
         let (jobs, messages) = read(
-            "subject,model,targets,seed,method\ns01,m.xml,t1.csv,7,static\ns02,m.xml,t2.csv,,\n",
+            "subject,model,targets,seed,starts,method\ns01,m.xml,t1.csv,7,4,static\ns02,m.xml,t2.csv,,,\n",
         );
         assert!(messages.is_empty(), "{messages:?}");
         let jobs = jobs.unwrap();
         assert_eq!(jobs[0].seed, Some(7));
+        assert_eq!((jobs[0].starts, jobs[1].starts), (Some(4), None));
         assert_eq!(jobs[0].method.as_deref(), Some("static"));
         assert_eq!((jobs[1].seed, jobs[1].method.as_deref()), (None, None));
     }
@@ -166,7 +193,7 @@ mod tests {
     #[test]
     fn problems_are_placed_at_their_cells() {
         let (jobs, messages) = read(
-            "subject,model,targets,seed,method\n.hidden,m.xml,t.csv,x,fast\ns1,m.xml,,1,thesis\ns1,m.xml,t.csv,2,thesis\n",
+            "subject,model,targets,seed,method,starts\n.hidden,m.xml,t.csv,x,fast,0\ns1,m.xml,,1,thesis,\ns1,m.xml,t.csv,2,thesis,\n",
         );
         assert!(jobs.is_none());
         let joined = messages.join("\n");
@@ -174,6 +201,7 @@ mod tests {
             "jobs.csv:2:1: error: column 'subject': '.hidden' cannot name a folder",
             "jobs.csv:2:21: error: column 'seed': expected a whole number",
             "jobs.csv:2:23: error: column 'method': 'fast'",
+            "jobs.csv:2:28: error: column 'starts': expected a whole number from 1 to 65535, found '0'",
             "jobs.csv:3:10: error: column 'targets': empty path",
             "jobs.csv:4:1: error: subject 's1' is listed twice",
         ] {

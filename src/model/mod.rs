@@ -226,6 +226,14 @@ impl MuscleParameter {
         }
     }
 
+    /// Its symbol in the field's writing: `Lom`, `Lst`.
+    pub fn label(self) -> &'static str {
+        match self {
+            MuscleParameter::OptimalFiberLength => "Lom",
+            MuscleParameter::TendonSlackLength => "Lst",
+        }
+    }
+
     pub fn of(self, m: &Muscle) -> &Parameter {
         match self {
             MuscleParameter::OptimalFiberLength => &m.optimal_fiber_length,

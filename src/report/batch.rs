@@ -41,6 +41,14 @@ pub struct JobRecord {
     /// Fitted parameters that ended on a bound.
     pub on_bound: Option<usize>,
     pub iterations: Option<usize>,
+    /// The fit's starts, the parameters they leave undetermined (with at least two near the
+    /// best) and the combinations the forces determine at the optimum.
+    #[serde(default)]
+    pub starts: Option<usize>,
+    #[serde(default)]
+    pub not_determined: Option<usize>,
+    #[serde(default)]
+    pub determined_combinations: Option<usize>,
     /// Wall time of the fit, s (a measurement: the one part of a batch's outputs that differs
     /// from run to run).
     pub seconds: f64,
@@ -57,6 +65,10 @@ pub struct Figures {
     /// Fitted parameters that ended on a bound.
     pub on_bound: Option<usize>,
     pub iterations: Option<usize>,
+    pub starts: Option<usize>,
+    /// Parameters the starts near the best disagree on (None with fewer than two near it).
+    pub not_determined: Option<usize>,
+    pub determined_combinations: Option<usize>,
 }
 
 pub fn figures(fit_json: &serde_json::Value) -> Figures {
@@ -80,7 +92,26 @@ pub fn figures(fit_json: &serde_json::Value) -> Figures {
                 })
                 .count()
         });
+    let count = |v: Option<&serde_json::Value>| v.and_then(|v| v.as_u64()).map(|v| v as usize);
+    let near_best = fit_json
+        .pointer("/starts/near_best")
+        .and_then(|v| v.as_array())
+        .map_or(0, Vec::len);
+    let not_determined = fit_json
+        .get("parameter_spread")
+        .and_then(|p| p.as_array())
+        .filter(|_| near_best > 1)
+        .map(|p| {
+            p.iter()
+                .filter(|x| x.get("determined").and_then(|d| d.as_bool()) == Some(false))
+                .count()
+        });
     Figures {
+        starts: count(fit_json.pointer("/starts/count")),
+        not_determined,
+        determined_combinations: count(
+            fit_json.pointer("/identifiability/determined_combinations"),
+        ),
         initial_total_abs_error_pct: number("initial_total_abs_error_pct"),
         total_abs_error_pct: number("total_abs_error_pct"),
         converged: fit_json.get("converged").and_then(|v| v.as_bool()),
@@ -105,6 +136,9 @@ pub fn summary_csv(records: &[JobRecord]) -> String {
         "converged",
         "parameters_on_bound",
         "iterations",
+        "starts",
+        "parameters_not_determined",
+        "determined_combinations",
         "seconds",
         "model_sha256",
         "targets_sha256",
@@ -125,6 +159,9 @@ pub fn summary_csv(records: &[JobRecord]) -> String {
             opt(r.converged.map(|v| v.to_string())),
             opt(r.on_bound.map(|v| v.to_string())),
             opt(r.iterations.map(|v| v.to_string())),
+            opt(r.starts.map(|v| v.to_string())),
+            opt(r.not_determined.map(|v| v.to_string())),
+            opt(r.determined_combinations.map(|v| v.to_string())),
             format!("{:.2}", r.seconds),
             r.model.sha256.clone(),
             r.targets.sha256.clone(),
@@ -143,6 +180,9 @@ mod tests {
         let json = serde_json::json!({
             "initial_total_abs_error_pct": 598.5, "total_abs_error_pct": 36.6, "converged": true,
             "iterations": 40,
+            "starts": {"count": 3, "near_best": [0, 2]},
+            "parameter_spread": [{"determined": true}, {"determined": false}, {"determined": false}],
+            "identifiability": {"determined_combinations": 2},
             "parameters": [
                 {"optimal_fiber_length_m": {"fitted": 0.1, "min": 0.1, "max": 0.3, "fitted_parameter": true},
                  "tendon_slack_length_m": {"fitted": 0.2, "min": 0.0001, "max": 0.25, "fitted_parameter": true}},
@@ -158,6 +198,9 @@ mod tests {
                 converged: Some(true),
                 on_bound: Some(2),
                 iterations: Some(40),
+                starts: Some(3),
+                not_determined: Some(2),
+                determined_combinations: Some(2),
             }
         );
     }
@@ -186,12 +229,15 @@ mod tests {
             converged: Some(true),
             on_bound: Some(0),
             iterations: Some(3),
+            starts: Some(1),
+            not_determined: None,
+            determined_combinations: Some(30),
             seconds: 1.234,
             error: (order == 1).then(|| "t.csv:3:1: error: bad, really".into()),
         };
         let csv = summary_csv(&[record("b", 1), record("a", 0)]);
         let lines: Vec<&str> = csv.lines().collect();
-        assert!(lines[1].starts_with("a,fitted,1.0000,0.5000,true,0,3,1.23,aa,bb,"));
+        assert!(lines[1].starts_with("a,fitted,1.0000,0.5000,true,0,3,1,,30,1.23,aa,bb,"));
         assert!(lines[2].starts_with("b,failed,"));
         assert!(lines[2].ends_with("\"t.csv:3:1: error: bad, really\""));
     }

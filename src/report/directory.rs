@@ -9,12 +9,14 @@ use crate::fit::Fit;
 use crate::model::Model;
 use crate::static_simulation::StaticSimulation;
 
-/// (file name, contents) of the HTML report of `scenarios`: the SVG figures, then `index.html`.
+/// (file name, contents) of the HTML report of `scenarios`: the SVG figures, then `index.html`
+/// (with `section` after its forces figure).
 pub fn html_files(
     scenarios: &[Scenario],
     provenance: Option<&Provenance>,
+    section: &str,
 ) -> Result<Vec<(String, String)>, FigureError> {
-    let (mut files, _) = report(scenarios, provenance)?;
+    let (mut files, _) = report(scenarios, provenance, section)?;
     // `report` lists index.html first.
     files.rotate_left(1);
     Ok(files)
@@ -23,7 +25,8 @@ pub fn html_files(
 /// The files of a fit's report directory: the run's tables (`fit.txt`) and JSON (`fit.json`),
 /// the fitted model's exercises (`exercises.csv`) and postures (`poses.csv`), then the HTML
 /// report of the initial model, the rescaled start when the fit took one, and the fitted
-/// model (docs/report.md).
+/// model, with the strip plot of the parameters over the starts (`determination.svg`;
+/// docs/report.md).
 /// With a `provenance`, `fit.json` carries it and the HTML report shows it in its footer.
 pub fn fit_files(
     initial: &Model,
@@ -65,7 +68,15 @@ pub fn fit_files(
             super::simulation::to_poses_csv(&fit.model, &fit.fitted),
         ),
     ];
-    files.extend(html_files(&scenarios, provenance)?);
+    files.push((
+        "determination.svg".to_string(),
+        super::determination::strip_plot(initial, fit),
+    ));
+    files.extend(html_files(
+        &scenarios,
+        provenance,
+        &super::determination::html_section(initial, fit),
+    )?);
     Ok(files)
 }
 
@@ -107,8 +118,16 @@ pub fn static_fit_files(
             super::statics::to_poses_csv(&fit.model, &fit.fitted),
         ),
         (
+            "determination.svg".to_string(),
+            super::determination::strip_plot(initial, fit),
+        ),
+        (
             "index.html".to_string(),
-            super::static_html::index(&scenarios, provenance),
+            super::static_html::index(
+                &scenarios,
+                provenance,
+                &super::determination::html_section(initial, fit),
+            ),
         ),
     ]
 }

@@ -124,6 +124,7 @@ pub fn add_search<S>(
             .collect::<Vec<_>>()
     );
     v["parameters"] = serde_json::json!(parameters);
+    super::determination::add_json(v, initial_model, f);
 }
 
 /// Per muscle, Lom and Lst before and after the fit, a `*` marking a value on its bound; and
@@ -397,6 +398,7 @@ pub fn to_tables(initial_model: &Model, f: &Fit) -> String {
         let _ = writeln!(o, " {:>6.2}", mean_fibre(&f.fitted, i));
     }
     o.push('\n');
+    super::determination::table(&mut o, initial_model, f);
     o.push_str(&super::simulation::to_tables(&f.model, &f.fitted));
     o
 }

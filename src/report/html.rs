@@ -28,10 +28,11 @@ pub struct FigureData {
 }
 
 /// The files of a report: (file name, contents), `index.html` first; and the figures' data. A
-/// `provenance` is shown in the page's footer.
+/// `provenance` is shown in the page's footer; `section` (HTML) follows the forces figure.
 pub fn report(
     scenarios: &[Scenario],
     provenance: Option<&Provenance>,
+    section: &str,
 ) -> Result<(Vec<(String, String)>, FigureData), FigureError> {
     let forces = ForceFigure::new(
         &scenarios
@@ -46,6 +47,7 @@ pub fn report(
         body,
         "<h2>Exercise forces</h2>\n<p>Measured and simulated maximal forces per exercise (the thesis's Figure 28, B.1–B.5).</p>\n<img src=\"forces.svg\" alt=\"exercise forces, measured and simulated\">"
     );
+    body.push_str(section);
     for s in scenarios {
         let m = s.model;
         let per_muscle: [(&str, &str, &str, PerMuscle); 4] = [

@@ -2,6 +2,7 @@
 //! tables, the HTML report and its figures, and the files of a report directory.
 
 pub mod batch;
+pub mod determination;
 pub mod directory;
 pub mod figures;
 pub mod fit;

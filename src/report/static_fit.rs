@@ -73,6 +73,8 @@ pub fn to_tables(initial_model: &Model, f: &Fit<StaticSimulation>) -> String {
     );
     let _ = writeln!(o, "Parameters");
     parameter_table(&mut o, initial_model, f);
+    o.push('\n');
+    super::determination::table(&mut o, initial_model, f);
     let _ = writeln!(o, "\nThe fitted model, static method\n");
     o.push_str(&statics::to_tables(&f.model, &f.fitted));
     let _ = writeln!(o, "\nThe initial model, static method\n");

@@ -65,8 +65,13 @@ fn heat_table(
     o.push_str("</table>\n");
 }
 
-/// `index.html` of the `scenarios`; a `provenance` is shown in the page's footer.
-pub fn index(scenarios: &[StaticScenario], provenance: Option<&Provenance>) -> String {
+/// `index.html` of the `scenarios`; a `provenance` is shown in the page's footer; `section`
+/// (HTML) precedes the scenarios.
+pub fn index(
+    scenarios: &[StaticScenario],
+    provenance: Option<&Provenance>,
+    section: &str,
+) -> String {
     let title = scenarios.first().map_or("", |s| s.model.name.as_str());
     let mut o = String::new();
     let _ = writeln!(
@@ -74,6 +79,7 @@ pub fn index(scenarios: &[StaticScenario], provenance: Option<&Provenance>) -> S
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>model-tool report (static method): {t}</title>\n<style>\nbody {{ font-family: sans-serif; margin: 2em; color: #111; }}\ntable {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 12px; }}\nth, td {{ border: 1px solid #ddd; padding: 2px 6px; text-align: right; }}\nth {{ background: #f2f2f2; }}\npre {{ font-size: 12px; overflow-x: auto; background: #f7f7f7; padding: 1em; }}\n</style>\n</head>\n<body>\n<h1>model-tool report (static method): {t}</h1>\n<p>Each exercise's force is the largest the muscles hold in static equilibrium with the thorax only pushing the scapula and the stabilised joints held (docs/method.md §8); the pattern shown is the least effort reaching it.</p>",
         t = escape(title)
     );
+    o.push_str(section);
     for s in scenarios {
         let sim = s.simulation;
         let exercises: Vec<&str> = sim.exercises.iter().map(|e| e.exercise()).collect();
