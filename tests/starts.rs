@@ -198,7 +198,7 @@ fn the_report_plots_every_parameter_over_the_starts() {
         .filter(|r| r["cost"].is_f64())
         .count();
     assert_eq!(finite, 3);
-    assert_eq!(svg.matches("<circle").count(), 38 * 3);
+    assert_eq!(svg.matches("</circle>").count(), 38 * 3);
     assert_eq!(svg.matches("(kept)").count(), 38);
     let tables = std::fs::read_to_string(report.join("fit.txt")).unwrap();
     assert!(tables.contains("What the measurements determine"));

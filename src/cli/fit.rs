@@ -72,7 +72,8 @@ pub struct Args {
     rescale: Option<PathBuf>,
     /// Also write the run's tables (fit.txt), JSON (fit.json), the fitted model's exercises
     /// (exercises.csv) and postures (poses.csv), and the HTML report of the initial and fitted
-    /// models (index.html with SVG figures) into this directory (created if missing).
+    /// models (index.html with SVG figures, determination.svg the parameters over the starts)
+    /// into this directory (created if missing).
     #[arg(long)]
     report: Option<PathBuf>,
     /// The exercise method (docs/method.md §6, §8) for this run, overriding the protocols'

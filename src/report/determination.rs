@@ -209,7 +209,7 @@ pub fn strip_plot<S>(model: &Model, f: &Fit<S>) -> String {
         .fold(5.0f64, f64::max)
         .min(100.0)
         .ceil();
-    let (left, width, row, top) = (190.0, 560.0, 16.0, 40.0);
+    let (left, width, row, top) = (190.0, 560.0, 16.0, 52.0);
     let height = top + row * kept.len() as f64 + 40.0;
     let x_of = |pct: f64| left + width * (pct.clamp(-reach, reach) + reach) / (2.0 * reach);
     let mut o = String::new();
@@ -220,9 +220,25 @@ pub fn strip_plot<S>(model: &Model, f: &Fit<S>) -> String {
     );
     let _ = writeln!(
         o,
-        "<text x=\"{left}\" y=\"16\">each parameter over the starts: value relative to the kept start's (%); vermillion within {:.0} % of the best cost, grey the others, black the kept</text>",
-        NEAR_BEST * 100.0
+        "<text x=\"{left}\" y=\"14\">each parameter over the starts: its value relative to the kept start's (%; beyond ±{reach:.0} % at the edge)</text>"
     );
+    let legend = [
+        (
+            NEAR,
+            format!("within {:.0} % of the best cost", NEAR_BEST * 100.0),
+        ),
+        (FAR, "the others".to_string()),
+        ("black", "the kept start".to_string()),
+    ];
+    for (k, (colour, words)) in legend.iter().enumerate() {
+        let x = left + 190.0 * k as f64;
+        let _ = writeln!(
+            o,
+            "<circle cx=\"{:.1}\" cy=\"26\" r=\"3.5\" fill=\"{colour}\"/><text x=\"{:.1}\" y=\"30\">{words}</text>",
+            x + 4.0,
+            x + 12.0
+        );
+    }
     for tick in [-reach, -reach / 2.0, 0.0, reach / 2.0, reach] {
         let x = x_of(tick);
         let _ = writeln!(
