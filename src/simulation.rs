@@ -6,6 +6,7 @@ use crate::exercise::{ExerciseError, ExerciseResult, Family, Simulator};
 use crate::format::targets::Target;
 use crate::kinematics::ConstraintError;
 use crate::model::Model;
+use rayon::prelude::*;
 
 /// The result of simulating every target.
 #[derive(Clone, Debug)]
@@ -18,7 +19,8 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Simulates every target (in the file's order).
+    /// Simulates every target (in the file's order; the exercises are independent and run in
+    /// parallel, each the same whatever thread it runs on).
     pub fn run(
         model: &Model,
         targets: &[Target],
@@ -35,10 +37,9 @@ impl Simulation {
         gravity: bool,
     ) -> Result<Vec<Family>, SimulationError> {
         let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
-        Ok(targets
-            .iter()
-            .map(|t| sim.family(t))
-            .collect::<Result<Vec<_>, _>>()?)
+        // Each exercise on its own (in parallel), the first failure in order reported.
+        let traced: Vec<_> = targets.par_iter().map(|t| sim.family(t)).collect();
+        Ok(traced.into_iter().collect::<Result<Vec<_>, _>>()?)
     }
 
     /// Simulates every family's exercise with `model`'s muscle parameters; the same as
@@ -50,10 +51,8 @@ impl Simulation {
         gravity: bool,
     ) -> Result<Simulation, SimulationError> {
         let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
-        let exercises = families
-            .iter()
-            .map(|f| sim.maximum(f))
-            .collect::<Result<Vec<_>, _>>()?;
+        let exercises: Vec<_> = families.par_iter().map(|f| sim.maximum(f)).collect();
+        let exercises = exercises.into_iter().collect::<Result<Vec<_>, _>>()?;
         let contacts = exercises
             .iter()
             .map(|e| sim.contact_forces(e))

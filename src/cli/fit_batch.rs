@@ -189,7 +189,7 @@ fn interrupted(status: &std::process::ExitStatus) -> bool {
 }
 
 /// Runs one job in a staged folder and commits it: the fit's outputs and the job's record. The
-/// fit runs its starts on `cores` threads (its outputs do not depend on how many).
+/// fit runs its exercises and starts on `cores` threads (its outputs do not depend on how many).
 fn run_job(outdir: &Path, ready: &Ready, cores: usize) -> Result<JobRecord, Stopped> {
     let exe = std::env::current_exe()
         .map_err(|e| Stopped::Failed(format!("cannot find model-tool: {e}")))?;
@@ -345,8 +345,9 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(EXIT_USAGE);
         }
     };
-    // The jobs running at once share the machine's cores for their starts.
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    // The jobs running at once share the cores (rayon's count: the machine's, or
+    // RAYON_NUM_THREADS) for their exercises and starts.
+    let cores = rayon::current_num_threads();
     let cores_each = (cores / threads).max(1);
     let bar = progress_bar(mine.len());
     let failed = std::sync::atomic::AtomicUsize::new(0);

@@ -571,10 +571,12 @@ fn evaluate(
 ) -> Result<Vec<ExerciseResult>, SimulationError> {
     let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
     let tables = ForceTables::new(model, ranges);
-    Ok(families
-        .iter()
+    // Each family on its own (in parallel), the first failure in order reported.
+    let maxima: Vec<_> = families
+        .par_iter()
         .map(|f| sim.maximum_with(f, tables.as_ref()))
-        .collect::<Result<_, _>>()?)
+        .collect();
+    Ok(maxima.into_iter().collect::<Result<_, _>>()?)
 }
 
 #[cfg(test)]

@@ -23,6 +23,7 @@ use crate::model::Model;
 use crate::muscle::FibreAtForce;
 use crate::simulation::SimulationError;
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 
 /// One exercise's traced family with the equilibrium at each point (none where a path's end is
 /// inside its obstacle or the programme cannot be set up).
@@ -41,8 +42,9 @@ pub fn families(
     gravity: bool,
 ) -> Result<Vec<StaticFamily>, SimulationError> {
     let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
-    targets
-        .iter()
+    // Each exercise on its own (in parallel), the first failure in order reported.
+    let traced: Vec<Result<StaticFamily, SimulationError>> = targets
+        .par_iter()
         .map(|t| {
             let family = sim.family(t)?;
             let protocol = family.protocol;
@@ -59,7 +61,8 @@ pub fn families(
                 points,
             })
         })
-        .collect()
+        .collect();
+    traced.into_iter().collect()
 }
 
 /// An exercise's best traced point with `model`'s parameters.
@@ -112,11 +115,13 @@ pub fn peaks(
     families: &[StaticFamily],
     hints: &mut Hints,
 ) -> Result<Vec<Peak>, SimulationError> {
-    families
-        .iter()
-        .zip(&mut hints.0)
+    // Each family with its own multipliers (in parallel), the first failure in order reported.
+    let peaks: Vec<_> = families
+        .par_iter()
+        .zip(hints.0.par_iter_mut())
         .map(|(f, h)| peak(model, f, h))
-        .collect()
+        .collect();
+    peaks.into_iter().collect()
 }
 
 fn peak(
