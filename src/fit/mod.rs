@@ -101,8 +101,7 @@ pub struct Progress {
     /// exercises there.
     pub best_cost: f64,
     pub best_total_abs_error_pct: f64,
-    /// The start under way, how many there are, and how many have finished.
-    pub start: usize,
+    /// How many starts there are, and how many have finished.
     pub starts: usize,
     pub starts_done: usize,
 }
@@ -155,6 +154,15 @@ pub struct StartRun {
     pub total_abs_error_pct: f64,
 }
 
+impl StartRun {
+    pub fn iterations(&self) -> usize {
+        self.runs.iter().map(|r| r.iterations).sum()
+    }
+    pub fn evaluations(&self) -> usize {
+        self.runs.iter().map(|r| r.evaluations).sum()
+    }
+}
+
 impl<S> Fit<S> {
     /// The iterations of each phase.
     pub fn phases(&self) -> Phases {
@@ -172,11 +180,12 @@ impl<S> Fit<S> {
         }
     }
 
+    /// Of the kept start.
     pub fn iterations(&self) -> usize {
-        self.runs.iter().map(|r| r.iterations).sum()
+        self.starts[self.kept_start].iterations()
     }
     pub fn evaluations(&self) -> usize {
-        self.runs.iter().map(|r| r.evaluations).sum()
+        self.starts[self.kept_start].evaluations()
     }
 }
 
@@ -214,24 +223,25 @@ pub fn fit(
         }
     };
     let first = values(&work, &vars);
-    let (base, vars_, families_, ranges_, in_fit_) = (&work, &vars, &families, &ranges, &in_fit);
-    let evaluator = || -> Evaluate<'_> {
-        let (vars, ranges, in_fit) = (vars_, ranges_, in_fit_);
-        let mut work = base.clone();
-        // Each start its own copy: a family keeps the interpolants its searches build, and
-        // what a search finds depends (at rounding level) on which evaluation built them, so
-        // sharing them would let one start's timing change another's result.
-        let families = families_.clone();
-        Box::new(move |x: &[f64]| {
-            set(&mut work, vars, x);
-            let exercises = evaluate(&work, &families, ranges, gravity)?;
-            let (r, j) = residuals(&work, &exercises, in_fit, vars);
-            let error = fitted
-                .iter()
-                .map(|&i| crate::simulation::error_pct(&exercises[i]).abs())
-                .sum();
-            Ok((r, j, error))
-        })
+    let evaluator = {
+        let (base, vars, families, ranges, in_fit) = (&work, &vars, &families, &ranges, &in_fit);
+        move || -> Evaluate<'_> {
+            let mut work = base.clone();
+            // Each start its own copy: a family keeps the interpolants its searches build, and
+            // what a search finds depends (at rounding level) on which evaluation built them, so
+            // sharing them would let one start's timing change another's result.
+            let families = families.clone();
+            Box::new(move |x: &[f64]| {
+                set(&mut work, vars, x);
+                let exercises = evaluate(&work, &families, ranges, gravity)?;
+                let (r, j) = residuals(&work, &exercises, in_fit, vars);
+                let error = fitted
+                    .iter()
+                    .map(|&i| crate::simulation::error_pct(&exercises[i]).abs())
+                    .sum();
+                Ok((r, j, error))
+            })
+        }
     };
     let searched = search_starts(&first, &vars, options, &evaluator, progress)?;
     let mut work = work.clone();
@@ -309,8 +319,8 @@ pub fn start_seed(seed: u64, k: usize) -> u64 {
 /// `options.starts` whole searches, the first from `first`, the others from draws around it,
 /// run in parallel (each independent of the others and of the thread it runs on, so the
 /// result does not depend on the thread count); the one with the lowest cost is kept (the
-/// first on a tie), and one more evaluation at its optimum, by the start's own evaluation,
-/// gives the Jacobian whose singular values `identifiability` reports. The fit fails when the first start finds no point that
+/// first on a tie), and the Jacobian the solver ended with at its optimum gives the singular
+/// values `identifiability` reports. The fit fails when the first start finds no point that
 /// can be simulated.
 fn search_starts(
     first: &[f64],
@@ -322,8 +332,7 @@ fn search_starts(
     let starts = options.starts.max(1);
     // (starts finished, best cost, Σ|error| there) over every start, for the progress.
     let shared = Mutex::new((0usize, f64::INFINITY, f64::NAN));
-    type Started = (StartRun, Option<SimulationError>, Option<DMatrix<f64>>);
-    let results: Vec<Started> = (0..starts)
+    let results: Vec<(StartRun, Option<SimulationError>)> = (0..starts)
         .into_par_iter()
         .map(|k| {
             let mut evaluate = evaluator();
@@ -341,13 +350,12 @@ fn search_starts(
                 progress(Progress {
                     best_cost: s.1,
                     best_total_abs_error_pct: s.2,
-                    start: k,
                     starts,
                     starts_done: s.0,
                     ..p
                 });
             };
-            let (run, error) = search(
+            let result = search(
                 from,
                 start_seed(options.seed, k),
                 vars,
@@ -355,25 +363,17 @@ fn search_starts(
                 &mut *evaluate,
                 &report,
             );
-            let jacobian = run
-                .outcome
-                .cost
-                .is_finite()
-                .then(|| evaluate(&run.outcome.x).ok().map(|(_, j, _)| j))
-                .flatten();
             shared.lock().unwrap_or_else(|e| e.into_inner()).0 += 1;
-            (run, error, jacobian)
+            result
         })
         .collect();
     let mut runs = Vec::with_capacity(starts);
-    let mut jacobians = Vec::with_capacity(starts);
     let mut first_error = None;
-    for (run, error, jacobian) in results {
+    for (run, error) in results {
         if runs.is_empty() {
             first_error = error;
         }
         runs.push(run);
-        jacobians.push(jacobian);
     }
     let mut kept = 0;
     for (k, run) in runs.iter().enumerate() {
@@ -389,10 +389,10 @@ fn search_starts(
     let costs: Vec<f64> = runs.iter().map(|r| r.outcome.cost).collect();
     let points: Vec<Vec<f64>> = runs.iter().map(|r| r.outcome.x.clone()).collect();
     let spreads = spreads(&costs, &points);
-    let x = &runs[kept].outcome.x;
-    let identifiability = match &jacobians[kept] {
-        Some(j) => identifiability(j, x, vars),
-        None => evaluator()(x).map(|(_, j, _)| identifiability(&j, x, vars))?,
+    let best = &runs[kept].outcome;
+    let identifiability = match &best.jacobian {
+        Some(j) => identifiability(j, &best.x, vars),
+        None => identifiability(&DMatrix::zeros(0, vars.len()), &best.x, vars),
     };
     Ok(Searched {
         starts: runs,
@@ -460,7 +460,6 @@ fn search(
                 polishing: run >= runs_total,
                 best_cost: best_cost.min(run_best),
                 best_total_abs_error_pct: best_error,
-                start: 0,
                 starts: 1,
                 starts_done: 0,
             });
@@ -536,24 +535,25 @@ pub fn fit_static(
     let families = statics::families(model, targets, gravity)?;
     let in_fit: Vec<bool> = (0..targets.len()).map(|i| fitted.contains(&i)).collect();
     let first = values(model, &vars);
-    let (vars_, families_, in_fit_) = (&vars, &families, &in_fit);
-    let evaluator = || -> Evaluate<'_> {
-        let (vars, families, in_fit) = (vars_, families_, in_fit_);
-        let mut work = model.clone();
-        let mut hints = statics::Hints::new(families);
-        Box::new(move |x: &[f64]| {
-            set(&mut work, vars, x);
-            let peaks = statics::peaks(&work, families, &mut hints)?;
-            let (r, j) = static_objective::residuals(&work, &peaks, in_fit, vars);
-            let error = fitted
-                .iter()
-                .map(|&i| {
-                    let p = &peaks[i];
-                    ((p.posture.largest.force - p.target.force) / p.target.force * 100.0).abs()
-                })
-                .sum();
-            Ok((r, j, error))
-        })
+    let evaluator = {
+        let (vars, families, in_fit) = (&vars, &families, &in_fit);
+        move || -> Evaluate<'_> {
+            let mut work = model.clone();
+            let mut hints = statics::Hints::new(families);
+            Box::new(move |x: &[f64]| {
+                set(&mut work, vars, x);
+                let peaks = statics::peaks(&work, families, &mut hints)?;
+                let (r, j) = static_objective::residuals(&work, &peaks, in_fit, vars);
+                let error = fitted
+                    .iter()
+                    .map(|&i| {
+                        let p = &peaks[i];
+                        ((p.posture.largest.force - p.target.force) / p.target.force * 100.0).abs()
+                    })
+                    .sum();
+                Ok((r, j, error))
+            })
+        }
     };
     let searched = search_starts(&first, &vars, options, &evaluator, progress)?;
     let mut work = model.clone();

@@ -23,6 +23,8 @@ pub struct Outcome {
     pub evaluations: usize,
     /// The projected gradient vanished, or no step could lower the cost further.
     pub converged: bool,
+    /// The Jacobian at `x` (None where `x` could not be evaluated).
+    pub jacobian: Option<DMatrix<f64>>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,6 +75,7 @@ pub fn minimize(
             iterations: 0,
             evaluations,
             converged: false,
+            jacobian: None,
         };
     };
     let mut cost = 0.5 * r.norm_squared();
@@ -168,6 +171,7 @@ pub fn minimize(
         iterations,
         evaluations,
         converged,
+        jacobian: Some(j),
     }
 }
 

@@ -43,8 +43,8 @@ pub fn add_json<S>(v: &mut serde_json::Value, model: &Model, f: &Fit<S>) {
             "cost": s.outcome.cost,
             "total_abs_error_pct": s.total_abs_error_pct,
             "converged": s.outcome.converged,
-            "iterations": s.runs.iter().map(|r| r.iterations).sum::<usize>(),
-            "evaluations": s.runs.iter().map(|r| r.evaluations).sum::<usize>(),
+            "iterations": s.iterations(),
+            "evaluations": s.evaluations(),
         })).collect::<Vec<_>>(),
     });
     v["parameter_spread"] = serde_json::json!(
@@ -101,7 +101,7 @@ pub fn table<S>(o: &mut String, model: &Model, f: &Fit<S>) {
             s.outcome.cost,
             s.total_abs_error_pct,
             if s.outcome.converged { "yes" } else { "no" },
-            s.runs.iter().map(|r| r.iterations).sum::<usize>(),
+            s.iterations(),
             if f.spreads.near_best.contains(&k) {
                 "yes"
             } else {
