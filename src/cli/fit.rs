@@ -53,7 +53,8 @@ pub struct Args {
     /// kicked by up to ±15 %.
     #[arg(long, default_value_t = Options::default().restarts)]
     restarts: usize,
-    /// Whole searches: the first from the model's values, the others (in parallel) from draws
+    /// Whole searches: the first from the start values (the model's, or the rescaled start), the
+    /// others (in parallel) from draws
     /// with every parameter moved by up to ±30 %; the best is kept, and the spread of those
     /// within 1 % of its cost says which parameters the measurements determine.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]

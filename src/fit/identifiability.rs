@@ -48,12 +48,23 @@ impl Spread {
     }
 }
 
-/// The starts within NEAR_BEST of the lowest cost (or NEAR_BEST_FLOOR of it) (indices, in start order) and every
-/// parameter's spread over them.
+/// The starts within NEAR_BEST of the lowest cost, or NEAR_BEST_FLOOR of it (indices, in start
+/// order), and every parameter's spread over them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spreads {
     pub near_best: Vec<usize>,
     pub parameters: Vec<Spread>,
+}
+
+impl Spreads {
+    /// Whether at least two starts are near the best, so that a spread says something.
+    pub fn compared(&self) -> bool {
+        self.near_best.len() > 1
+    }
+    /// Whether the starts near the best disagree on parameter `i` (a spread to say so).
+    pub fn undetermined(&self, i: usize) -> bool {
+        self.compared() && self.parameters.get(i).is_some_and(|p| !p.determined())
+    }
 }
 
 /// The spreads over starts with costs `costs` and best points `points` (one per start).

@@ -110,7 +110,7 @@ pub fn table<S>(o: &mut String, model: &Model, f: &Fit<S>) {
         );
     }
     let near = f.spreads.near_best.len();
-    if near < 2 {
+    if !f.spreads.compared() {
         let _ = writeln!(
             o,
             "Only the kept start is within {:.0} % of the best cost, so no spread is shown; more starts (--starts) show it",
@@ -251,11 +251,7 @@ pub fn strip_plot<S>(model: &Model, f: &Fit<S>) -> String {
     }
     for (i, v) in f.variables.iter().enumerate() {
         let y = top + row * i as f64;
-        let flagged = f
-            .spreads
-            .parameters
-            .get(i)
-            .is_some_and(|p| f.spreads.near_best.len() > 1 && !p.determined());
+        let flagged = f.spreads.undetermined(i);
         let _ = writeln!(
             o,
             "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\"{}>{}{}</text>",
