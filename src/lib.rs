@@ -3,7 +3,8 @@
 //! Data flows one way. Each layer uses only itself and the layers before it (checked by
 //! `tests/layers.rs`):
 //!
-//! 1. `diagnostic`, `output`, `numeric`: positioned messages, atomic writes, generic numerics;
+//! 1. `diagnostic`, `output`, `numeric`, `parallel`: positioned messages, atomic writes, generic
+//!    numerics, work over items in parallel with the sequential result;
 //! 2. `format`: XML text ↔ `Document`, and the table files (targets, poses, reference lengths);
 //! 3. `model`: the compiled, validated model; `load` reads and compiles a file;
 //! 4. `kinematics`: forward kinematics and the ellipsoid constraint solve;
@@ -32,6 +33,7 @@ pub mod model;
 pub mod muscle;
 pub mod numeric;
 pub mod output;
+pub mod parallel;
 pub mod path;
 pub mod report;
 pub mod simulation;

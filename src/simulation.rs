@@ -6,7 +6,6 @@ use crate::exercise::{ExerciseError, ExerciseResult, Family, Simulator};
 use crate::format::targets::Target;
 use crate::kinematics::ConstraintError;
 use crate::model::Model;
-use rayon::prelude::*;
 
 /// The result of simulating every target.
 #[derive(Clone, Debug)]
@@ -37,9 +36,7 @@ impl Simulation {
         gravity: bool,
     ) -> Result<Vec<Family>, SimulationError> {
         let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
-        // Each exercise on its own (in parallel), the first failure in order reported.
-        let traced: Vec<_> = targets.par_iter().map(|t| sim.family(t)).collect();
-        Ok(traced.into_iter().collect::<Result<Vec<_>, _>>()?)
+        Ok(crate::parallel::try_map(targets, |t| sim.family(t))?)
     }
 
     /// Simulates every family's exercise with `model`'s muscle parameters; the same as
@@ -51,8 +48,7 @@ impl Simulation {
         gravity: bool,
     ) -> Result<Simulation, SimulationError> {
         let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
-        let exercises: Vec<_> = families.par_iter().map(|f| sim.maximum(f)).collect();
-        let exercises = exercises.into_iter().collect::<Result<Vec<_>, _>>()?;
+        let exercises = crate::parallel::try_map(families, |f| sim.maximum(f))?;
         let contacts = exercises
             .iter()
             .map(|e| sim.contact_forces(e))

@@ -7,7 +7,6 @@ use crate::exercise::statics::StaticResult;
 use crate::format::targets::Target;
 use crate::model::{CoordinateIndex, Model};
 use crate::simulation::SimulationError;
-use rayon::prelude::*;
 
 #[derive(Clone, Debug)]
 pub struct StaticSimulation {
@@ -26,16 +25,11 @@ impl StaticSimulation {
         gravity: bool,
     ) -> Result<StaticSimulation, SimulationError> {
         let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
-        // Each exercise on its own (in parallel), the first failure in order reported.
-        let exercises: Vec<_> = targets
-            .par_iter()
-            .map(|t| {
-                let family = sim.family(t)?;
-                let stabilised = &model.protocols[family.protocol].stabilised;
-                sim.static_maximum(&family, stabilised)
-            })
-            .collect();
-        let exercises = exercises.into_iter().collect::<Result<Vec<_>, _>>()?;
+        let exercises = crate::parallel::try_map(targets, |t| {
+            let family = sim.family(t)?;
+            let stabilised = &model.protocols[family.protocol].stabilised;
+            sim.static_maximum(&family, stabilised)
+        })?;
         let body = model
             .constraints
             .iter()

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 /// The layers, lowest first; modules on one line share a layer.
 const LAYERS: &[&[&str]] = &[
-    &["diagnostic", "output", "numeric"],
+    &["diagnostic", "output", "numeric", "parallel"],
     &["format"],
     &["model"],
     &["load"],

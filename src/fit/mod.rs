@@ -571,12 +571,9 @@ fn evaluate(
 ) -> Result<Vec<ExerciseResult>, SimulationError> {
     let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
     let tables = ForceTables::new(model, ranges);
-    // Each family on its own (in parallel), the first failure in order reported.
-    let maxima: Vec<_> = families
-        .par_iter()
-        .map(|f| sim.maximum_with(f, tables.as_ref()))
-        .collect();
-    Ok(maxima.into_iter().collect::<Result<_, _>>()?)
+    Ok(crate::parallel::try_map(families, |f| {
+        sim.maximum_with(f, tables.as_ref())
+    })?)
 }
 
 #[cfg(test)]

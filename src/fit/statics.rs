@@ -42,27 +42,22 @@ pub fn families(
     gravity: bool,
 ) -> Result<Vec<StaticFamily>, SimulationError> {
     let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
-    // Each exercise on its own (in parallel), the first failure in order reported.
-    let traced: Vec<Result<StaticFamily, SimulationError>> = targets
-        .par_iter()
-        .map(|t| {
-            let family = sim.family(t)?;
-            let protocol = family.protocol;
-            let stabilised = &model.protocols[protocol].stabilised;
-            let points = family
-                .trace
-                .points
-                .iter()
-                .map(|p| sim.equilibrium_at(protocol, stabilised, &p.q).ok())
-                .collect();
-            Ok(StaticFamily {
-                target: t.clone(),
-                postures: family.trace.points.iter().map(|p| p.q.clone()).collect(),
-                points,
-            })
+    crate::parallel::try_map(targets, |t| {
+        let family = sim.family(t)?;
+        let protocol = family.protocol;
+        let stabilised = &model.protocols[protocol].stabilised;
+        let points = family
+            .trace
+            .points
+            .iter()
+            .map(|p| sim.equilibrium_at(protocol, stabilised, &p.q).ok())
+            .collect();
+        Ok(StaticFamily {
+            target: t.clone(),
+            postures: family.trace.points.iter().map(|p| p.q.clone()).collect(),
+            points,
         })
-        .collect();
-    traced.into_iter().collect()
+    })
 }
 
 /// An exercise's best traced point with `model`'s parameters.
@@ -115,7 +110,7 @@ pub fn peaks(
     families: &[StaticFamily],
     hints: &mut Hints,
 ) -> Result<Vec<Peak>, SimulationError> {
-    // Each family with its own multipliers (in parallel), the first failure in order reported.
+    // As `crate::parallel::try_map`, each family with its own multipliers.
     let peaks: Vec<_> = families
         .par_iter()
         .zip(hints.0.par_iter_mut())
