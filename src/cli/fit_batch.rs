@@ -325,11 +325,14 @@ pub fn run(args: Args) -> ExitCode {
     if let Err(code) = super::outputs(&[jobs_path], &[], &[outdir]) {
         return code;
     }
-    if !outdir.is_dir()
-        && let Err(e) = std::fs::create_dir(outdir)
-    {
-        eprintln!("{}: error: cannot create: {e}", outdir.display());
-        return ExitCode::from(EXIT_USAGE);
+    // Shards of one batch start together: another may create the folder between a check and
+    // the creation, which is as good.
+    match std::fs::create_dir(outdir) {
+        Err(e) if !(e.kind() == std::io::ErrorKind::AlreadyExists && outdir.is_dir()) => {
+            eprintln!("{}: error: cannot create: {e}", outdir.display());
+            return ExitCode::from(EXIT_USAGE);
+        }
+        _ => {}
     }
     let base = jobs_path.parent().unwrap_or(Path::new("."));
     let (k, n) = args.shard.unwrap_or((0, 1));
