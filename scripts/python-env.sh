@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# Makes .venv with OpenSim 4.6 from PyPI (the peer the tests compare against), once.
-# Prints the interpreter's path. Safe to run again: it only installs what is missing.
+# Makes .venv with the Python packages the tests use, once: OpenSim 4.6 from PyPI (the peer the
+# comparison tests run against) and two XML Schema validators the project did not write
+# (xmlschema, and lxml for libxml2's). Prints the interpreter's path. Safe to run again: it only
+# installs what is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! .venv/bin/python -c "import opensim" >/dev/null 2>&1; then
-  python3 -m venv .venv >&2
-  .venv/bin/pip install --quiet --disable-pip-version-check "opensim==4.6" >&2
+packages=("opensim==4.6" "xmlschema==4.3.2" "lxml==6.2.1")
+if ! .venv/bin/python -c "import opensim, xmlschema, lxml.etree" >/dev/null 2>&1; then
+  [ -x .venv/bin/python ] || python3 -m venv .venv >&2
+  .venv/bin/pip install --quiet --disable-pip-version-check "${packages[@]}" >&2
 fi
 echo "$PWD/.venv/bin/python"

@@ -7,8 +7,9 @@ cd "$(dirname "$0")/.."
 
 cargo fmt --all -- --check
 cargo clippy --locked --all-targets -- -D warnings
-# OpenSim 4.6 from PyPI, the peer the comparison tests run against (installed once into .venv).
-MODEL_TOOL_PYTHON="$(bash scripts/opensim-env.sh)"
+# OpenSim 4.6 (the peer the comparison tests run against) and the XML Schema validators, from
+# PyPI, installed once into .venv.
+MODEL_TOOL_PYTHON="$(bash scripts/python-env.sh)"
 export MODEL_TOOL_PYTHON
 bash scripts/browser-env.sh
 log="$(mktemp)"

@@ -4,7 +4,7 @@
 //! Scholz2015GeometryPath at poses where both paths touch the obstacle.
 //!
 //! Needs Python with `opensim==4.6`: `scripts/test.sh` makes `.venv` (via
-//! `scripts/opensim-env.sh`) and sets MODEL_TOOL_PYTHON. Without it the test fails, unless
+//! `scripts/python-env.sh`) and sets MODEL_TOOL_PYTHON. Without it the test fails, unless
 //! MODEL_TOOL_NO_OPENSIM=1 says to skip it on purpose.
 
 mod common;

@@ -1,11 +1,15 @@
 //! read → write → read gives an equal document (property test over generated documents that
-//! satisfy the reader's shape rules), and writing is idempotent.
+//! satisfy the reader's shape rules), writing is idempotent, and what the writer writes follows
+//! the XML Schema.
+
+mod common;
 
 use model_tool::diagnostic::Diagnostics;
 use model_tool::format::document::*;
 use model_tool::format::spanned::{At, Spanned};
 use model_tool::format::{read_document, write_document};
 use proptest::prelude::*;
+use proptest::strategy::ValueTree;
 
 fn s<T>(v: T) -> Spanned<T> {
     Spanned::bare(v)
@@ -476,4 +480,36 @@ fn the_fixtures_read_write_read_equal() {
         let written = write_document(&doc);
         assert_eq!(read_clean(&written), doc, "{path}");
     }
+}
+
+#[test]
+fn written_documents_follow_the_xml_schema() {
+    std::thread::Builder::new()
+        .stack_size(256 * 1024 * 1024)
+        .spawn(|| {
+            let mut runner = proptest::test_runner::TestRunner::deterministic();
+            let dir = common::test_dir("roundtrip-xsd");
+            let files: Vec<_> = (0..64)
+                .map(|k| {
+                    let doc = document().new_tree(&mut runner).unwrap().current();
+                    let file = dir.join(format!("document_{k}.xml"));
+                    std::fs::write(&file, write_document(&doc)).unwrap();
+                    file
+                })
+                .collect();
+            let Some(verdicts) = common::xsd::check(&files) else {
+                return;
+            };
+            for (file, (python, libxml2)) in verdicts {
+                assert!(
+                    python.is_none() && libxml2.is_none(),
+                    "{}: xmlschema {python:?}, lxml {libxml2:?}\n{}",
+                    file.display(),
+                    std::fs::read_to_string(&file).unwrap()
+                );
+            }
+        })
+        .unwrap()
+        .join()
+        .unwrap();
 }

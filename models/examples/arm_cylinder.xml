@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- The smallest useful model: one arm on a pin joint about z, one muscle wrapping a cylinder.
-     Geometry mirrors OpenSim's wrap test model (shared/reference/opensim/models/wrap_cylinder.osim:
+     Geometry mirrors OpenSim 4.6's wrap test model (wrap_cylinder.osim of its test models:
      ground + `arm` on a PinJoint, origin (-0.2 -0.01 -0.03) on ground, insertion (0.2 0 0.03) on
      the arm, r = 0.05 cylinder on ground along z; wrap="left" is its quadrant +y), so its paths
      can be checked against OpenSim. -->

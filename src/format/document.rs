@@ -28,28 +28,37 @@ pub struct Document {
     /// The model's name.
     pub name: Spanned<String>,
     /// Version of this file format; 1 is the only one so far.
+    #[schemars(extend("const" = 1))]
     pub format: Spanned<u32>,
     /// Free text: sources and licences of the model's numbers.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-xml" = {"element": "credits"}))]
     pub credits: Option<Spanned<String>>,
     /// Gravity in the ground frame, m/s² (default `0 -9.80665 0`). Used only where a command is
     /// asked to include gravity.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-xml" = {"element": "gravity"}))]
     pub gravity: Option<Spanned<Vec3>>,
     /// `<Bodies>`: the rigid bodies; exactly one is the ground.
+    #[schemars(extend("x-xml" = {"element": "Body", "wrapper": "Bodies", "required": true}))]
     pub bodies: Vec<Body>,
     /// `<Joints>`: one joint per non-ground body; together they form a tree rooted at the ground.
+    #[schemars(extend("x-xml" = {"element": "Joint", "wrapper": "Joints"}))]
     pub joints: Vec<Joint>,
     /// `<Coordinates>`: the generalized coordinates the joints' rotations are bound to.
+    #[schemars(extend("x-xml" = {"element": "Coordinate", "wrapper": "Coordinates"}))]
     pub coordinates: Vec<Coordinate>,
     /// `<Constraints>`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[schemars(extend("x-xml" = {"variants": true, "wrapper": "Constraints"}))]
     pub constraints: Vec<Constraint>,
     /// `<Muscles>`: model-wide muscle defaults and the muscles.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-xml" = {"element": "Muscles"}))]
     pub muscles: Option<MuscleSet>,
     /// `<Protocols>`: how each kind of exercise is performed.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[schemars(extend("x-xml" = {"element": "Protocol", "wrapper": "Protocols"}))]
     pub protocols: Vec<Protocol>,
     #[serde(skip)]
     #[schemars(skip)]
@@ -58,6 +67,7 @@ pub struct Document {
 
 /// `<Body>`: a rigid body with its frame, inertial properties and markers.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(extend("x-xml" = {"sequence": ["mass", "mass_center", "inertia", "point_masses", "markers"]}))]
 #[serde(deny_unknown_fields)]
 pub struct Body {
     pub name: Spanned<String>,
@@ -66,18 +76,23 @@ pub struct Body {
     pub ground: Option<Spanned<bool>>,
     /// kg, > 0; required for every body but the ground.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-xml" = {"element": "mass"}))]
     pub mass: Option<Spanned<f64>>,
     /// Mass centre in the body frame, m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-xml" = {"element": "mass_center"}))]
     pub mass_center: Option<Spanned<Vec3>>,
     /// About the mass centre, body frame, kg·m²: `xx yy zz xy xz yz`; positive definite.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-xml" = {"element": "inertia"}))]
     pub inertia: Option<Spanned<Inertia>>,
     /// `<PointMass>`: masses lumped at points of this body (e.g. forearm and hand at the elbow).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[schemars(extend("x-xml" = {"element": "PointMass"}))]
     pub point_masses: Vec<PointMass>,
     /// `<Marker>`: named points of this body.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[schemars(extend("x-xml" = {"element": "Marker"}))]
     pub markers: Vec<Marker>,
     #[serde(skip)]
     #[schemars(skip)]
@@ -126,6 +141,7 @@ pub struct Joint {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub orientation_in_parent: Option<Spanned<Orientation>>,
     /// `<Rotation>`: applied in document order.
+    #[schemars(extend("x-xml" = {"element": "Rotation"}))]
     pub rotations: Vec<Rotation>,
     #[serde(skip)]
     #[schemars(skip)]
@@ -190,6 +206,7 @@ pub struct EllipsoidContact {
     /// Space-separated names of the coordinates solved from this constraint.
     pub dependent: Spanned<Vec<String>>,
     /// `<Point>`: two or more points on other bodies.
+    #[schemars(extend("x-xml" = {"element": "Point"}))]
     pub points: Vec<ContactPoint>,
     #[serde(skip)]
     #[schemars(skip)]
@@ -271,6 +288,7 @@ pub struct MuscleSet {
     pub tendon: Option<Spanned<TendonModel>>,
     /// `<Muscle>`.
     #[serde(default)]
+    #[schemars(extend("x-xml" = {"element": "Muscle"}))]
     pub muscles: Vec<Muscle>,
     #[serde(skip)]
     #[schemars(skip)]
@@ -280,6 +298,10 @@ pub struct MuscleSet {
 /// `<Muscle>`: one musculotendon unit. Its path is `<Origin>`, any `<ViaPoint>`s, at most one
 /// obstacle, `<Insertion>`, in document order; then its parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(extend("x-xml" = {"sequence": [
+    "path", "optimal_fiber_length", "tendon_slack_length",
+    {"one_of": ["volume", "max_isometric_force"]}, "pennation_angle"
+]}))]
 #[serde(deny_unknown_fields)]
 pub struct Muscle {
     pub name: Spanned<String>,
@@ -296,19 +318,30 @@ pub struct Muscle {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tendon: Option<Spanned<TendonModel>>,
     /// The path, in order from origin to insertion.
+    #[schemars(extend("x-xml" = {"variants": true, "content": [
+        "Origin",
+        {"many": "ViaPoint"},
+        {"optional": [{"one_of": ["Cylinder", "DoubleCylinder", "Sphere", "Stub"]}, {"many": "ViaPoint"}]},
+        "Insertion"
+    ]}))]
     pub path: Vec<PathElement>,
     /// Lom, m.
+    #[schemars(extend("x-xml" = {"element": "optimal_fiber_length"}))]
     pub optimal_fiber_length: Parameter,
     /// Lst, m.
+    #[schemars(extend("x-xml" = {"element": "tendon_slack_length"}))]
     pub tendon_slack_length: Parameter,
     /// Muscle volume, m³; Fom = max_stress·volume/Lom. Give this or `max_isometric_force`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-xml" = {"element": "volume"}))]
     pub volume: Option<Spanned<f64>>,
     /// Fom, N, given directly (then it does not change with Lom).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-xml" = {"element": "max_isometric_force"}))]
     pub max_isometric_force: Option<Spanned<f64>>,
     /// Pennation angle at optimal fibre length, rad, in [0, π/2) (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-xml" = {"element": "pennation_angle"}))]
     pub pennation_angle: Option<Spanned<f64>>,
     #[serde(skip)]
     #[schemars(skip)]
@@ -320,6 +353,7 @@ pub struct Muscle {
 #[serde(deny_unknown_fields)]
 pub struct Parameter {
     /// m, > 0.
+    #[schemars(extend("x-xml" = {"text": true}))]
     pub value: Spanned<f64>,
     /// Lower bound for `fit`, m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -427,7 +461,9 @@ pub struct Cylinder {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DoubleCylinder {
+    #[schemars(extend("x-xml" = {"element": "UCylinder"}))]
     pub u_cylinder: Cylinder,
+    #[schemars(extend("x-xml" = {"element": "VCylinder"}))]
     pub v_cylinder: Cylinder,
     #[serde(skip)]
     #[schemars(skip)]
@@ -520,6 +556,7 @@ impl Method {
 
 /// `<Protocol name effort method>`: how one kind of maximal isometric exercise is performed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(extend("x-xml" = {"sequence": ["apparatus", "humeral_axis", "axial_rotation", "fixed", "stabilised", "elevation", "protraction"]}))]
 #[serde(deny_unknown_fields)]
 pub struct Protocol {
     /// Referred to by the `protocol` column of a targets file.
@@ -529,20 +566,27 @@ pub struct Protocol {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub method: Option<Spanned<Method>>,
     /// `<Apparatus>`: where the apparatus holds the arm.
+    #[schemars(extend("x-xml" = {"element": "Apparatus"}))]
     pub apparatus: Apparatus,
     /// `<HumeralAxis>`: the required direction of the humerus.
+    #[schemars(extend("x-xml" = {"element": "HumeralAxis"}))]
     pub humeral_axis: HumeralAxis,
     /// `<AxialRotation>`: the required spin of the humerus about its axis.
+    #[schemars(extend("x-xml" = {"element": "AxialRotation"}))]
     pub axial_rotation: AxialRotation,
     /// `<Fixed>`: coordinates held during the exercise.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[schemars(extend("x-xml" = {"element": "Fixed"}))]
     pub fixed: Vec<Fixed>,
     /// `<Stabilised>`: joints held by structures the model leaves out (the static method).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[schemars(extend("x-xml" = {"element": "Stabilised"}))]
     pub stabilised: Vec<Stabilised>,
     /// `<Elevation>`: the elevation angle measure.
+    #[schemars(extend("x-xml" = {"element": "Elevation"}))]
     pub elevation: AngleMeasure,
     /// `<Protraction>`: the protraction angle measure.
+    #[schemars(extend("x-xml" = {"element": "Protraction"}))]
     pub protraction: AngleMeasure,
     #[serde(skip)]
     #[schemars(skip)]

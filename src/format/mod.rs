@@ -13,10 +13,12 @@ pub mod targets;
 pub mod value;
 pub mod write;
 pub mod xml;
+pub mod xsd;
 
 pub use document::Document;
 pub use read::read_document;
 pub use write::write_document;
+pub use xsd::xml_schema;
 
 /// The JSON Schema of the format, generated from the same types the reader fills.
 pub fn json_schema() -> String {

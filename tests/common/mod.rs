@@ -1,7 +1,9 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod format_examples;
 pub mod microlp;
+pub mod xsd;
 
 use model_tool::kinematics::Frames;
 use model_tool::load_model_text;
@@ -156,7 +158,8 @@ pub fn test_dir(name: &str) -> std::path::PathBuf {
     dir
 }
 
-/// The Python with `opensim==4.6` the OpenSim comparisons run (MODEL_TOOL_PYTHON, else the
+/// The Python with `opensim==4.6` and the XML Schema validators (scripts/python-env.sh) the
+/// OpenSim comparisons and XSD checks run (MODEL_TOOL_PYTHON, else the
 /// project's `.venv`); `None` when MODEL_TOOL_NO_OPENSIM=1 says to skip them on purpose, and a
 /// failure otherwise, so a missing OpenSim never passes silently.
 pub fn python() -> Option<std::path::PathBuf> {
@@ -164,7 +167,7 @@ pub fn python() -> Option<std::path::PathBuf> {
         .map(std::path::PathBuf::from)
         .unwrap_or_else(|| root(".venv/bin/python"));
     let ok = std::process::Command::new(&candidate)
-        .args(["-c", "import opensim"])
+        .args(["-c", "import opensim, xmlschema, lxml.etree"])
         .output()
         .is_ok_and(|o| o.status.success());
     if ok {
@@ -175,7 +178,7 @@ pub fn python() -> Option<std::path::PathBuf> {
         return None;
     }
     panic!(
-        "OpenSim 4.6 is needed for this test: run `bash scripts/test.sh` (it installs it into .venv), or set MODEL_TOOL_NO_OPENSIM=1 to skip"
+        "the project's Python is needed for this test (OpenSim 4.6 and the XML Schema validators): run `bash scripts/test.sh` (it installs them into .venv), or set MODEL_TOOL_NO_OPENSIM=1 to skip"
     );
 }
 

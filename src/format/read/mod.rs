@@ -18,6 +18,11 @@ mod joints;
 mod muscles;
 mod protocols;
 
+/// The two attributes by which a model names its XML Schema (`schemas/model.xsd`), root only.
+const XMLNS_XSI: &str = "xmlns:xsi";
+const XSI_SCHEMA_LOCATION: &str = "xsi:noNamespaceSchemaLocation";
+const XSI_NAMESPACE: &str = "http://www.w3.org/2001/XMLSchema-instance";
+
 /// Largest model file read, bytes. The default shoulder model is ~40 kB.
 pub const MAX_FILE_BYTES: usize = 16 * 1024 * 1024;
 
@@ -292,7 +297,7 @@ impl Reader<'_> {
             root,
             what,
             &Shape {
-                attributes: &["name", "format"],
+                attributes: &["name", "format", XMLNS_XSI, XSI_SCHEMA_LOCATION],
                 children: &[
                     "credits",
                     "gravity",
@@ -306,6 +311,7 @@ impl Reader<'_> {
             },
             false,
         );
+        self.schema_location(root);
         let name = self.req_attr::<String>(root, "name", what, "");
         let format = self.req_attr::<u32>(root, "format", what, "");
         if let Some(f) = &format
@@ -376,6 +382,33 @@ impl Reader<'_> {
             protocols,
             at: At(root.span),
         })
+    }
+
+    /// The root may name its XML Schema for editors: `xmlns:xsi` bound to the XML Schema
+    /// instance namespace, and `xsi:noNamespaceSchemaLocation` (only with that binding).
+    fn schema_location(&mut self, root: &Element) {
+        let binding = root.attribute(XMLNS_XSI);
+        if let Some(b) = binding
+            && b.value != XSI_NAMESPACE
+        {
+            self.d.error(
+                b.value_span,
+                format!(
+                    "<Model>: `{XMLNS_XSI}` must be `{XSI_NAMESPACE}` (the XML Schema instance namespace); found `{}`",
+                    b.value
+                ),
+            );
+        }
+        if let Some(location) = root.attribute(XSI_SCHEMA_LOCATION)
+            && binding.is_none()
+        {
+            self.d.error(
+                location.name_span,
+                format!(
+                    "<Model>: `{XSI_SCHEMA_LOCATION}` needs `{XMLNS_XSI}=\"{XSI_NAMESPACE}\"` on the same element"
+                ),
+            );
+        }
     }
 
     /// A section element holding only `item` children, each read by `read`.
