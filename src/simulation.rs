@@ -3,6 +3,7 @@
 //! and CSV; `fit` runs it inside its objective.
 
 use crate::exercise::{ExerciseError, ExerciseResult, Family, Simulator};
+use crate::format::document::Method;
 use crate::format::targets::Target;
 use crate::kinematics::ConstraintError;
 use crate::model::Model;
@@ -72,6 +73,9 @@ pub enum SimulationError {
     DefaultPose(ConstraintError),
     #[error(transparent)]
     Exercise(#[from] ExerciseError),
+    /// A fit stopped by its `Interrupt`.
+    #[error("interrupted")]
+    Interrupted,
 }
 
 /// (constraint, point) names of every contact point, in the order of `Simulation::contacts`.
@@ -86,4 +90,35 @@ pub fn contact_points(model: &Model) -> impl Iterator<Item = (&str, &str)> {
 /// (force − target)/target·100, signed.
 pub fn error_pct(e: &ExerciseResult) -> f64 {
     (e.force - e.target.force) / e.target.force * 100.0
+}
+
+/// The exercise method of a run over `targets`: `chosen`, else their protocols' one (the
+/// thesis's when they name none); when the protocols differ, which ones use which.
+pub fn method_of(
+    model: &Model,
+    targets: &[Target],
+    chosen: Option<Method>,
+) -> Result<Method, String> {
+    if let Some(m) = chosen {
+        return Ok(m);
+    }
+    let mut methods: Vec<(Method, &str)> = Vec::new();
+    for t in targets {
+        if let Some(p) = model.protocols.iter().find(|p| p.name == t.protocol)
+            && !methods.iter().any(|(m, _)| *m == p.method)
+        {
+            methods.push((p.method, &p.name));
+        }
+    }
+    match methods.as_slice() {
+        [] => Ok(Method::default()),
+        [(m, _)] => Ok(*m),
+        many => Err(format!(
+            "the targets' protocols use different methods ({})",
+            many.iter()
+                .map(|(m, p)| format!("'{p}' {}", m.name()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+    }
 }

@@ -307,3 +307,44 @@ fn the_rescaled_start_scales_each_muscle_by_its_musculotendon_length_ratio() {
     passive_share_within_goal(&f);
     snapshot("fit_rescaled_all_12", &m, &f);
 }
+
+#[test]
+fn a_raised_interrupt_stops_both_fits_at_their_next_evaluation() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let t = common::garner_shim_targets(&m);
+    let all: Vec<usize> = (0..t.len()).collect();
+    for method in ["thesis", "static"] {
+        let flag = Arc::new(AtomicBool::new(false));
+        // Sixteen whole searches: minutes of work unless the flag stops them.
+        let options = Options {
+            starts: 16,
+            interrupt: model_tool::fit::Interrupt::new(flag.clone()),
+            ..Options::default()
+        };
+        let raise = {
+            let flag = flag.clone();
+            std::thread::spawn(move || {
+                std::thread::sleep(std::time::Duration::from_millis(300));
+                flag.store(true, Ordering::Relaxed);
+            })
+        };
+        let started = std::time::Instant::now();
+        let result = match method {
+            "thesis" => fit(&m, &t, &all, false, &options, &|_| {}).map(|_| ()),
+            _ => model_tool::fit::fit_static(&m, &t, &all, false, &options, &|_| {}).map(|_| ()),
+        };
+        raise.join().unwrap();
+        assert!(
+            matches!(
+                result,
+                Err(model_tool::simulation::SimulationError::Interrupted)
+            ),
+            "{method}: {result:?}"
+        );
+        // Each search ends within an evaluation or so of the flag (about 0.1 s each).
+        let took = started.elapsed().as_secs_f64();
+        assert!(took < 5.0, "{method}: {took} s");
+    }
+}

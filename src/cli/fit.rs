@@ -311,7 +311,8 @@ fn finished<S>(
         read.report(&args.model, &e);
         ExitCode::from(1)
     })?;
-    let options = method_options(&fit, &read.targets, args.gravity, method);
+    let options =
+        model_tool::report::provenance::fit_options(&fit, &read.targets, args.gravity, method);
     let provenance = super::provenance(options, inputs)?;
     Ok((fit, provenance))
 }
@@ -359,34 +360,6 @@ fn finish<S>(
         print!("{report}");
     }
     code
-}
-
-/// The fit's method options in effect, for its provenance.
-fn method_options<S>(
-    fit: &model_tool::fit::Fit<S>,
-    targets: &[model_tool::format::targets::Target],
-    gravity: bool,
-    method: &str,
-) -> serde_json::Value {
-    let o = &fit.options;
-    serde_json::json!({
-        "gravity": gravity,
-        "method": method,
-        "fitted_exercises": fit.fitted_exercises.iter().map(|&i| targets[i].exercise.clone()).collect::<Vec<_>>(),
-        "params": o.parameters.iter().map(|p| p.symbol()).collect::<Vec<_>>(),
-        "restarts": o.restarts,
-        "starts": o.starts,
-        "start_spread": model_tool::fit::START_SPREAD,
-        "seed": o.seed,
-        "kick": o.kick,
-        "max_iterations": o.solver.max_iterations,
-        "polish_budget": model_tool::fit::POLISH_BUDGET,
-        "polish_segment": model_tool::fit::POLISH_SEGMENT,
-        "start": match o.start {
-            Start::Model => "model",
-            Start::Rescaled(_) => "rescaled",
-        },
-    })
 }
 
 /// Exit code of a fit that did not converge (its best point printed, nothing written).

@@ -30,34 +30,14 @@ impl From<Method> for model_tool::format::document::Method {
 }
 
 /// The method of a run: `chosen`, else the targets' protocols' one; an error naming the
-/// protocols when they differ.
+/// protocols, and the option that settles it, when they differ.
 pub fn method_of(
     model: &model_tool::model::Model,
     targets: &[model_tool::format::targets::Target],
     chosen: Option<Method>,
 ) -> Result<model_tool::format::document::Method, String> {
-    if let Some(m) = chosen {
-        return Ok(m.into());
-    }
-    let mut methods: Vec<(model_tool::format::document::Method, &str)> = Vec::new();
-    for t in targets {
-        if let Some(p) = model.protocols.iter().find(|p| p.name == t.protocol)
-            && !methods.iter().any(|(m, _)| *m == p.method)
-        {
-            methods.push((p.method, &p.name));
-        }
-    }
-    match methods.as_slice() {
-        [] => Ok(Default::default()),
-        [(m, _)] => Ok(*m),
-        many => Err(format!(
-            "the targets' protocols use different methods ({}); choose one for the run with --method",
-            many.iter()
-                .map(|(m, p)| format!("'{p}' {}", m.name()))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )),
-    }
+    model_tool::simulation::method_of(model, targets, chosen.map(Into::into))
+        .map_err(|e| format!("{e}; choose one for the run with --method"))
 }
 
 #[derive(clap::Args, Debug)]
@@ -97,7 +77,7 @@ impl Targets {
             SimulationError::Exercise(x) => {
                 self.targets.iter().find(|t| t.exercise == x.exercise())
             }
-            SimulationError::DefaultPose(_) => None,
+            SimulationError::DefaultPose(_) | SimulationError::Interrupted => None,
         };
         match row {
             Some(t) => {

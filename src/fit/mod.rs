@@ -67,6 +67,34 @@ pub struct Options {
     pub start: Start,
     /// Whole searches, the first from `start`, the others from draws around it (at least 1).
     pub starts: usize,
+    /// Raised from another thread to stop the fit (its result is then
+    /// `SimulationError::Interrupted`).
+    pub interrupt: Interrupt,
+}
+
+/// A flag that stops a fit: once raised, every search ends at its next evaluation and the fit
+/// returns `SimulationError::Interrupted` (the Python package raises it on Ctrl-C). It is not
+/// part of what a fit computes, so any two compare equal.
+#[derive(Clone, Debug, Default)]
+pub struct Interrupt(Option<std::sync::Arc<std::sync::atomic::AtomicBool>>);
+
+impl Interrupt {
+    /// An interrupt raised through `flag`.
+    pub fn new(flag: std::sync::Arc<std::sync::atomic::AtomicBool>) -> Interrupt {
+        Interrupt(Some(flag))
+    }
+
+    pub fn raised(&self) -> bool {
+        self.0
+            .as_ref()
+            .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+    }
+}
+
+impl PartialEq for Interrupt {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Default for Options {
@@ -84,6 +112,7 @@ impl Default for Options {
             parameters: MuscleParameter::ALL.to_vec(),
             start: Start::Model,
             starts: 1,
+            interrupt: Interrupt::default(),
         }
     }
 }
@@ -367,6 +396,9 @@ fn search_starts(
             result
         })
         .collect();
+    if options.interrupt.raised() {
+        return Err(SimulationError::Interrupted);
+    }
     let mut runs = Vec::with_capacity(starts);
     let mut first_error = None;
     for (run, error) in results {
@@ -442,6 +474,9 @@ fn search(
     let mut solve = |start: &[f64], solver: Settings, run: usize, best_cost: f64| {
         let mut run_best = f64::INFINITY;
         minimize(start, &lo, &hi, solver, |x| {
+            if options.interrupt.raised() {
+                return None;
+            }
             let (r, j, error) = match evaluate(x) {
                 Ok(e) => e,
                 Err(e) => {
@@ -471,6 +506,9 @@ fn search(
     // family no posture holds) is drawn again, up to KICK_DRAWS times; its evaluation is
     // counted in the run that follows.
     for run in 0..runs_total {
+        if run > 0 && options.interrupt.raised() {
+            break;
+        }
         let best_cost = best.as_ref().map_or(f64::INFINITY, |b| b.cost);
         let (mut draws, mut failed_evaluations) = (0, 0);
         let mut outcome = loop {
@@ -498,7 +536,10 @@ fn search(
     // until one converges or POLISH_BUDGET times a run's iterations are spent.
     let mut spent = 0;
     let budget = POLISH_BUDGET * options.solver.max_iterations;
-    while let Some(b) = best.as_ref().filter(|b| !b.converged && spent < budget) {
+    while let Some(b) = best
+        .as_ref()
+        .filter(|b| !b.converged && spent < budget && !options.interrupt.raised())
+    {
         let mut solver = options.solver;
         solver.max_iterations =
             (POLISH_SEGMENT * options.solver.max_iterations).min(budget - spent);

@@ -88,6 +88,34 @@ impl Provenance {
     }
 }
 
+/// A fit's method options in effect (defaults filled in), for its provenance.
+pub fn fit_options<S>(
+    fit: &crate::fit::Fit<S>,
+    targets: &[crate::format::targets::Target],
+    gravity: bool,
+    method: &str,
+) -> serde_json::Value {
+    let o = &fit.options;
+    serde_json::json!({
+        "gravity": gravity,
+        "method": method,
+        "fitted_exercises": fit.fitted_exercises.iter().map(|&i| targets[i].exercise.clone()).collect::<Vec<_>>(),
+        "params": o.parameters.iter().map(|p| p.symbol()).collect::<Vec<_>>(),
+        "restarts": o.restarts,
+        "starts": o.starts,
+        "start_spread": crate::fit::START_SPREAD,
+        "seed": o.seed,
+        "kick": o.kick,
+        "max_iterations": o.solver.max_iterations,
+        "polish_budget": crate::fit::POLISH_BUDGET,
+        "polish_segment": crate::fit::POLISH_SEGMENT,
+        "start": match o.start {
+            crate::fit::rescale::Start::Model => "model",
+            crate::fit::rescale::Start::Rescaled(_) => "rescaled",
+        },
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
