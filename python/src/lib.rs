@@ -498,55 +498,45 @@ fn fit(
     ];
     let run = || -> Finished {
         let quiet = |_: Progress| {};
-        let finish = |fit_json: serde_json::Value,
+        // The fit's JSON with the call's provenance, and the fitted model's text.
+        let record = |mut json: serde_json::Value,
+                      options: serde_json::Value,
                       written: Result<String, String>,
                       converged: bool,
                       error: f64|
          -> Finished {
-            let fitted_text = written.map_err(|e| Box::new(Failure::WriteBack(e)))?;
+            provenance(call.clone(), options, model, &source).add_to(&mut json);
             Ok(FitResult {
-                json: pretty(&fit_json),
-                fitted_text,
+                json: pretty(&json),
+                fitted_text: written.map_err(|e| Box::new(Failure::WriteBack(e)))?,
                 converged,
                 total_abs_error_pct: error,
             })
         };
+        let failed = |e| Box::new(Failure::Run(e));
+        let m = &model.model;
         match chosen {
             Method::Thesis => {
-                let f =
-                    model_tool::fit::fit(&model.model, &list, &fitted, gravity, &options, &quiet)
-                        .map_err(|e| Box::new(Failure::Run(e)))?;
-                let mut json = model_tool::report::fit::to_json_value(&model.model, &f);
-                provenance(
-                    call.clone(),
+                let f = model_tool::fit::fit(m, &list, &fitted, gravity, &options, &quiet)
+                    .map_err(failed)?;
+                record(
+                    model_tool::report::fit::to_json_value(m, &f),
                     fit_options(&f, &list, gravity, "thesis"),
-                    model,
-                    &source,
+                    written(&model.text, &f),
+                    f.outcome.converged,
+                    f.fitted.total_abs_error_pct(),
                 )
-                .add_to(&mut json);
-                let error = f.fitted.total_abs_error_pct();
-                finish(json, written(&model.text, &f), f.outcome.converged, error)
             }
             Method::Static => {
-                let f = model_tool::fit::fit_static(
-                    &model.model,
-                    &list,
-                    &fitted,
-                    gravity,
-                    &options,
-                    &quiet,
-                )
-                .map_err(|e| Box::new(Failure::Run(e)))?;
-                let mut json = model_tool::report::static_fit::to_json_value(&model.model, &f);
-                provenance(
-                    call.clone(),
+                let f = model_tool::fit::fit_static(m, &list, &fitted, gravity, &options, &quiet)
+                    .map_err(failed)?;
+                record(
+                    model_tool::report::static_fit::to_json_value(m, &f),
                     fit_options(&f, &list, gravity, "static"),
-                    model,
-                    &source,
+                    written(&model.text, &f),
+                    f.outcome.converged,
+                    f.fitted.total_abs_error_pct(),
                 )
-                .add_to(&mut json);
-                let error = f.fitted.total_abs_error_pct();
-                finish(json, written(&model.text, &f), f.outcome.converged, error)
             }
         }
     };
