@@ -1,7 +1,9 @@
 //! The HTML report: `index.html` with the figures (SVG files beside it, referenced by name) and
 //! the thesis-format tables, self-contained (no scripts, fonts or anything else from a network).
 
-use super::figures::{FigureError, ForceFigure, MuscleFigure, View, model_view};
+use super::figures::{
+    FigureError, ForceFigure, LENGTH_BAND, MuscleFigure, Scale, View, model_view,
+};
 use super::provenance::Provenance;
 use super::simulation::to_tables;
 use crate::format::write::escape;
@@ -50,17 +52,20 @@ pub fn report(
     body.push_str(section);
     for s in scenarios {
         let m = s.model;
-        let per_muscle: [(&str, &str, &str, PerMuscle); 4] = [
+        let lengths = Scale::Diverging { band: LENGTH_BAND };
+        let per_muscle: [(&str, &str, &str, Scale, PerMuscle); 4] = [
             (
                 "fibre",
                 "Fibre length",
                 "l / Lom",
+                lengths,
                 Box::new(|i, e| e.muscles[i].state.normalized_fiber_length),
             ),
             (
                 "tendon",
                 "Tendon length",
                 "l_T / Lst",
+                lengths,
                 Box::new(|i, e| {
                     e.muscles[i].state.tendon_length / m.muscles[i].tendon_slack_length.value
                 }),
@@ -69,6 +74,7 @@ pub fn report(
                 "active",
                 "Active muscle force",
                 "F / Fom",
+                Scale::Sequential,
                 Box::new(|i, e| {
                     e.muscles[i].state.active_force / m.muscles[i].max_isometric_force()
                 }),
@@ -77,14 +83,15 @@ pub fn report(
                 "passive",
                 "Passive muscle force",
                 "F / Fom",
+                Scale::Sequential,
                 Box::new(|i, e| {
                     e.muscles[i].state.passive_force / m.muscles[i].max_isometric_force()
                 }),
             ),
         ];
         let _ = writeln!(body, "<h2>Scenario: {}</h2>", escape(s.name));
-        for (key, title, quantity, value) in per_muscle {
-            let figure = MuscleFigure::new(title, quantity, m, s.simulation, value);
+        for (key, title, quantity, scale, value) in per_muscle {
+            let figure = MuscleFigure::new(title, quantity, scale, m, s.simulation, value);
             let file = format!("{}_{key}.svg", s.name);
             files.push((file.clone(), figure.svg()?));
             let _ = writeln!(
