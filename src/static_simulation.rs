@@ -30,23 +30,11 @@ impl StaticSimulation {
             let stabilised = &model.protocols[family.protocol].stabilised;
             sim.static_maximum(&family, stabilised)
         })?;
-        let body = model
-            .constraints
-            .iter()
-            .flat_map(|c| c.points.iter())
-            .map(|p| p.body)
-            .next();
         let scapula = model
-            .joints
-            .iter()
-            .find(|j| Some(j.child) == body)
-            .map(|j| {
-                j.rotations
-                    .iter()
-                    .map(|r| (r.coordinate, sim.solver.default_pose[r.coordinate]))
-                    .collect()
-            })
-            .unwrap_or_default();
+            .contact_joint_coordinates()
+            .into_iter()
+            .map(|c| (c, sim.solver.default_pose[c]))
+            .collect();
         Ok(StaticSimulation {
             model: model.name.clone(),
             exercises,

@@ -47,8 +47,8 @@ fn the_report_is_self_contained_well_formed_and_renders() {
         .collect();
     files.sort();
     let svgs: Vec<&String> = files.iter().filter(|f| f.ends_with(".svg")).collect();
-    // Forces, then per scenario 4 muscle figures and 12 exercises × 2 views.
-    assert_eq!(svgs.len(), 1 + 2 * (4 + 24), "{files:?}");
+    // Forces, then per scenario 4 muscle figures and 12 exercises × 3 views.
+    assert_eq!(svgs.len(), 1 + 2 * (4 + 36), "{files:?}");
     for f in &svgs {
         let text = std::fs::read_to_string(dir.join(f)).unwrap();
         assert_eq!(xml_error(&text), None, "{f} is not well-formed");
@@ -193,5 +193,50 @@ fn the_figures_draw_the_simulations_values() {
                 );
             }
         }
+    }
+}
+
+#[test]
+fn the_views_are_not_mirrored_and_show_the_scapula_against_rest() {
+    use model_tool::report::figures::{Anatomy, View, model_view, scapula_caption};
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let anatomy = Anatomy::of(&m);
+    // The screen's right × up points at the viewer: in front, at the right side, above.
+    for (view, viewer) in [
+        (View::Anterior, anatomy.anterior),
+        (View::Lateral, anatomy.lateral),
+        (View::Superior, anatomy.up),
+    ] {
+        let (right, up) = view.axes(&anatomy);
+        assert!((right.cross(&up) - viewer).norm() < 1e-12, "{view:?}");
+    }
+    let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
+    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
+        .unwrap()
+        .default_pose;
+    let e = &s.exercises[0];
+    let caption = scapula_caption(&m, &e.coordinates, &rest);
+    let mut expected = Vec::new();
+    for name in ["ac_protraction", "ac_lateral_rotation", "ac_tilt"] {
+        let c = m.coordinate_index(name).unwrap();
+        expected.push(format!("{name} {:+.2}", e.coordinates[c] - rest[c]));
+    }
+    assert_eq!(
+        caption,
+        format!("scapula from rest (rad): {}", expected.join(", "))
+    );
+    for view in View::ALL {
+        let svg = model_view(&m, e, &rest, view);
+        let (what, values) = caption.split_once(": ").unwrap();
+        assert!(
+            svg.contains(&format!(">{what}:</text>")) && svg.contains(&format!(">{values}</text>")),
+            "{view:?}"
+        );
+        // One grey bone polyline per joint at rest, beneath the posture's black ones.
+        let grey = svg
+            .matches("stroke=\"#BBBBBB\" stroke-width=\"3.0\"")
+            .count();
+        assert_eq!(grey, m.joints.len(), "{view:?}");
+        assert!(svg.find("#BBBBBB") < svg.find("stroke=\"#000000\" stroke-width=\"3.0\""));
     }
 }

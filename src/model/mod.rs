@@ -356,6 +356,23 @@ impl Model {
         held
     }
 
+    /// The coordinates of the joint whose child carries the constraints' contact points (the
+    /// acromioclavicular joint's in the shoulder model: the scapula's rotations), in its order;
+    /// none without a constraint.
+    pub fn contact_joint_coordinates(&self) -> Vec<CoordinateIndex> {
+        let body = self
+            .constraints
+            .iter()
+            .flat_map(|c| c.points.iter())
+            .map(|p| p.body)
+            .next();
+        self.joints
+            .iter()
+            .find(|j| Some(j.child) == body)
+            .map(|j| j.rotations.iter().map(|r| r.coordinate).collect())
+            .unwrap_or_default()
+    }
+
     /// `validate`'s summary: "4 bodies, 3 joints, 9 coordinates, 1 constraint, 19 muscles, 4 protocols".
     pub fn summary(&self) -> String {
         fn n(count: usize, one: &str, many: &str) -> String {

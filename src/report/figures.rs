@@ -346,28 +346,35 @@ impl MuscleFigure {
     }
 }
 
-/// An orthographic view: from the front, or from the subject's right side.
+/// An orthographic view: from the front, from the subject's right side, or from above. None is
+/// mirrored: the screen's right × up points at the viewer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum View {
     /// From the front: the subject's right on the viewer's left.
     Anterior,
     /// From the subject's right side: anterior to the viewer's right.
     Lateral,
+    /// From above: anterior up, the subject's right on the viewer's right.
+    Superior,
 }
 
 impl View {
+    pub const ALL: [View; 3] = [View::Anterior, View::Lateral, View::Superior];
+
     /// The screen's right and up in the ground frame, from the model's anatomical directions
     /// (lateral, up, anterior).
-    fn axes(self, anatomy: &Anatomy) -> (Vector3<f64>, Vector3<f64>) {
+    pub fn axes(self, anatomy: &Anatomy) -> (Vector3<f64>, Vector3<f64>) {
         match self {
             View::Anterior => (-anatomy.lateral, anatomy.up),
             View::Lateral => (anatomy.anterior, anatomy.up),
+            View::Superior => (anatomy.lateral, anatomy.anterior),
         }
     }
     pub fn name(self) -> &'static str {
         match self {
             View::Anterior => "anterior",
             View::Lateral => "lateral",
+            View::Superior => "superior",
         }
     }
 }
@@ -399,15 +406,44 @@ impl Anatomy {
     }
 }
 
+/// The scapula's rotations at a posture relative to rest, for a view's caption: each coordinate
+/// of the joint that carries the scapulothoracic contact points (rad).
+pub fn scapula_caption(model: &Model, q: &[f64], rest: &[f64]) -> String {
+    let moved: Vec<String> = model
+        .contact_joint_coordinates()
+        .into_iter()
+        .map(|c| format!("{} {:+.2}", model.coordinates[c].name, q[c] - rest[c]))
+        .collect();
+    if moved.is_empty() {
+        "no scapulothoracic contact in this model".into()
+    } else {
+        format!("scapula from rest (rad): {}", moved.join(", "))
+    }
+}
+
 /// The model at one exercise posture, in one view (Figures 17, 21, 22, 39): bones as markers and
 /// the segments between joint centres, the ellipsoid's outline, the obstacles, and the muscle
 /// paths, active in vermillion, passive in blue.
-pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String {
+pub fn model_view(model: &Model, result: &ExerciseResult, rest: &[f64], view: View) -> String {
     let mut frames = Frames::new(model);
     frames.update(model, &result.coordinates);
     let paths = MusclePaths::new(model);
     let (right, up) = view.axes(&Anatomy::of(model));
     let project = |p: &Vector3<f64>| Vector2::new(right.dot(p), up.dot(p));
+    // The bones at rest, in grey beneath, so the scapula's motion shows.
+    let mut at_rest = Frames::new(model);
+    at_rest.update(model, rest);
+    let rest_bones: Vec<Vec<Vector2<f64>>> = model
+        .joints
+        .iter()
+        .map(|j| {
+            vec![
+                project(&at_rest.origin[j.parent]),
+                project(&at_rest.point(j.parent, &j.location)),
+                project(&at_rest.origin[j.child]),
+            ]
+        })
+        .collect();
     // Everything drawn, to fit the view.
     let mut lines: Vec<(Vec<Vector2<f64>>, &str, f64)> = Vec::new();
     for i in 0..model.muscles.len() {
@@ -489,6 +525,7 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
         .iter()
         .flat_map(|l| l.0.iter())
         .chain(bones.iter().flatten())
+        .chain(rest_bones.iter().flatten())
         .chain(markers.iter())
         .chain(outlines.iter().flatten())
         .chain(obstacles.iter().flat_map(|(axis, _)| axis.iter()))
@@ -507,7 +544,7 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
     let to_px = |p: &Vector2<f64>| {
         (
             size * (0.5 + (p.x - mid.x) / span),
-            size * (0.5 - (p.y - mid.y) / span) + 30.0,
+            size * (0.5 - (p.y - mid.y) / span) + 50.0,
         )
     };
     let scale = size / span;
@@ -530,7 +567,7 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
         o,
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\">",
         w = size as u32,
-        h = size as u32 + 80
+        h = size as u32 + 100
     );
     let _ = writeln!(o, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
     let _ = writeln!(
@@ -539,6 +576,18 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
         result.exercise,
         view.name()
     );
+    // The caption on two lines: what, then the rotations.
+    let caption = scapula_caption(model, &result.coordinates, rest);
+    let (what, values) = caption.split_once(": ").unwrap_or((&caption, ""));
+    let _ = writeln!(
+        o,
+        "<text x=\"10\" y=\"38\" font-size=\"12\">{}:</text>\n<text x=\"10\" y=\"54\" font-size=\"12\">{}</text>",
+        crate::format::write::escape(what),
+        crate::format::write::escape(values)
+    );
+    for b in &rest_bones {
+        polyline(&mut o, b, "#BBBBBB", 3.0, "stroke-linejoin=\"round\"");
+    }
     for outline in &outlines {
         polyline(&mut o, outline, "#999999", 1.0, "stroke-dasharray=\"4 3\"");
     }
@@ -588,7 +637,7 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
         );
     }
     // Legend and scale.
-    let y = size + 45.0;
+    let y = size + 65.0;
     let _ = writeln!(
         o,
         "<line x1=\"10\" y1=\"{y}\" x2=\"30\" y2=\"{y}\" stroke=\"{ACTIVE}\" stroke-width=\"3\"/><text x=\"35\" y=\"{}\" font-size=\"12\">active</text>",
@@ -608,7 +657,7 @@ pub fn model_view(model: &Model, result: &ExerciseResult, view: View) -> String 
     );
     let _ = writeln!(
         o,
-        "<text x=\"10\" y=\"{}\" font-size=\"12\">bones: black (joint centres, markers); thorax ellipsoid: dashed; obstacles: grey</text>",
+        "<text x=\"10\" y=\"{}\" font-size=\"11\">bones: black, at rest light grey; thorax ellipsoid: dashed; obstacles: grey</text>",
         y + 24.0
     );
     let _ = writeln!(o, "</svg>");

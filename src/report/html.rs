@@ -105,10 +105,14 @@ pub fn report(
             body,
             "<h3>The model at each exercise posture</h3>\n<div class=\"views\">"
         );
+        // Rest: the default pose with the constraints solved.
+        let rest = crate::kinematics::ConstraintSolver::new(m)
+            .map_err(|e| FigureError(e.to_string()))?
+            .default_pose;
         for e in &s.simulation.exercises {
-            for view in [View::Anterior, View::Lateral] {
+            for view in View::ALL {
                 let file = format!("{}_{}_{}.svg", s.name, e.exercise, view.name());
-                files.push((file.clone(), model_view(m, e, view)));
+                files.push((file.clone(), model_view(m, e, &rest, view)));
                 let _ = writeln!(
                     body,
                     "<img src=\"{file}\" alt=\"{} at {}, {} view\">",
