@@ -240,3 +240,51 @@ fn the_views_are_not_mirrored_and_show_the_scapula_against_rest() {
         assert!(svg.find("#BBBBBB") < svg.find("stroke=\"#000000\" stroke-width=\"3.0\""));
     }
 }
+
+#[test]
+fn a_view_draws_only_the_obstacles_its_paths_touch() {
+    use model_tool::kinematics::Frames;
+    use model_tool::model::Obstacle;
+    use model_tool::path::MusclePaths;
+    use model_tool::report::figures::{View, model_view};
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
+    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
+        .unwrap()
+        .default_pose;
+    let (mut touched, mut drawn, mut every) = (0, 0, 0);
+    for e in &s.exercises {
+        let mut frames = Frames::new(&m);
+        frames.update(&m, &e.coordinates);
+        let mut paths = MusclePaths::new(&m);
+        paths.update(&m, &frames, false);
+        for view in View::ALL {
+            let svg = model_view(&m, e, &rest, view);
+            for (i, muscle) in m.muscles.iter().enumerate() {
+                let count = svg
+                    .matches(&format!("data-muscle=\"{}\"", muscle.name))
+                    .count();
+                let most = match &muscle.path.obstacle {
+                    None => 0,
+                    Some((_, Obstacle::DoubleCylinder { .. })) => 2,
+                    Some(_) => 1,
+                };
+                // Drawn exactly when the path touches its obstacle (the path's own flag).
+                assert_eq!(
+                    count > 0,
+                    paths.flags[i].in_contact,
+                    "{} at {}, {view:?}",
+                    muscle.name,
+                    e.exercise
+                );
+                assert!(count <= most, "{} at {}: {count}", muscle.name, e.exercise);
+                touched += usize::from(paths.flags[i].in_contact);
+                drawn += count;
+                every += most;
+            }
+        }
+    }
+    // Fewer than every obstacle in every view: the untouched ones are left out.
+    eprintln!("{touched} touching paths, {drawn} of {every} obstacle outlines over 36 views");
+    assert!(touched > 0 && drawn < every);
+}

@@ -446,18 +446,17 @@ pub fn model_view(model: &Model, result: &ExerciseResult, rest: &[f64], view: Vi
         .collect();
     // Everything drawn, to fit the view.
     let mut lines: Vec<(Vec<Vector2<f64>>, &str, f64)> = Vec::new();
-    for i in 0..model.muscles.len() {
-        let pts: Vec<Vector2<f64>> = paths
-            .points(model, &frames, i)
-            .iter()
-            .map(project)
-            .collect();
+    // Each muscle's path in ground, to find where it touches its obstacle.
+    let grounded: Vec<Vec<Vector3<f64>>> = (0..model.muscles.len())
+        .map(|i| paths.points(model, &frames, i))
+        .collect();
+    for (i, pts) in grounded.iter().enumerate() {
         let colour = if result.muscles[i].activation == Activation::On {
             ACTIVE
         } else {
             PASSIVE
         };
-        lines.push((pts, colour, 1.5));
+        lines.push((pts.iter().map(project).collect(), colour, 1.5));
     }
     let mut bones: Vec<Vec<Vector2<f64>>> = Vec::new();
     for j in &model.joints {
@@ -494,30 +493,53 @@ pub fn model_view(model: &Model, result: &ExerciseResult, rest: &[f64], view: Vi
             );
         }
     }
-    // Obstacles: a cylinder as its axis drawn as wide as its diameter, a sphere as a circle.
-    let mut obstacles: Vec<(Vec<Vector2<f64>>, f64)> = Vec::new();
-    let mut spheres: Vec<(Vector2<f64>, f64)> = Vec::new();
-    for m in &model.muscles {
+    // Only the obstacles a path touches at this posture (path points on their surface), each
+    // tagged with its muscle: a cylinder over the length its contact spans and a radius either
+    // side, a sphere (or a stub's cap) as its circle.
+    let mut obstacles: Vec<(Vec<Vector2<f64>>, f64, &str)> = Vec::new();
+    let mut spheres: Vec<(Vector2<f64>, f64, &str)> = Vec::new();
+    for (m, pts) in model.muscles.iter().zip(&grounded) {
         let Some((_, o)) = &m.path.obstacle else {
             continue;
         };
-        let mut cylinder = |c: &crate::model::CylinderObstacle| {
-            let placement = crate::path::Placement::new(&frames, &c.frame);
-            let half = 0.5 * c.length.unwrap_or(0.1);
-            let a = placement.to_ground(&Vector3::new(0.0, 0.0, -half));
-            let b = placement.to_ground(&Vector3::new(0.0, 0.0, half));
-            obstacles.push((vec![project(&a), project(&b)], c.radius));
+        let on = |d: f64, r: f64| (d - r).abs() <= 1e-6 * r;
+        let mut cylinder = |frame: &crate::model::ObstacleFrame, r: f64, cap: bool| {
+            let placement = crate::path::Placement::new(&frames, frame);
+            let local: Vec<Vector3<f64>> = pts.iter().map(|p| placement.to_local(p)).collect();
+            let along: Vec<f64> = local
+                .iter()
+                .filter(|x| on(x.x.hypot(x.y), r) && !(cap && x.z > 0.0))
+                .map(|x| x.z)
+                .collect();
+            if let (Some(lo), Some(hi)) = (
+                along.iter().copied().reduce(f64::min),
+                along.iter().copied().reduce(f64::max),
+            ) {
+                let a = placement.to_ground(&Vector3::new(0.0, 0.0, lo - r));
+                let b = placement.to_ground(&Vector3::new(0.0, 0.0, hi + r));
+                obstacles.push((vec![project(&a), project(&b)], r, m.name.as_str()));
+            }
+            if cap && local.iter().any(|x| x.z >= 0.0 && on(x.norm(), r)) {
+                spheres.push((
+                    project(&placement.to_ground(&Vector3::zeros())),
+                    r,
+                    m.name.as_str(),
+                ));
+            }
         };
         match o {
-            Obstacle::Cylinder(c) => cylinder(c),
+            Obstacle::Cylinder(c) => cylinder(&c.frame, c.radius, false),
             Obstacle::DoubleCylinder { u, v } => {
-                cylinder(u);
-                cylinder(v);
+                cylinder(&u.frame, u.radius, false);
+                cylinder(&v.frame, v.radius, false);
             }
-            Obstacle::Sphere { frame, radius } | Obstacle::Stub { frame, radius, .. } => {
-                let centre =
-                    crate::path::Placement::new(&frames, frame).to_ground(&Vector3::zeros());
-                spheres.push((project(&centre), *radius));
+            Obstacle::Stub { frame, radius, .. } => cylinder(frame, *radius, true),
+            Obstacle::Sphere { frame, radius } => {
+                let placement = crate::path::Placement::new(&frames, frame);
+                let centre = placement.to_ground(&Vector3::zeros());
+                if pts.iter().any(|p| on((p - centre).norm(), *radius)) {
+                    spheres.push((project(&centre), *radius, m.name.as_str()));
+                }
             }
         }
     }
@@ -528,8 +550,8 @@ pub fn model_view(model: &Model, result: &ExerciseResult, rest: &[f64], view: Vi
         .chain(rest_bones.iter().flatten())
         .chain(markers.iter())
         .chain(outlines.iter().flatten())
-        .chain(obstacles.iter().flat_map(|(axis, _)| axis.iter()))
-        .chain(spheres.iter().map(|(c, _)| c));
+        .chain(obstacles.iter().flat_map(|(axis, _, _)| axis.iter()))
+        .chain(spheres.iter().map(|(c, _, _)| c));
     let (mut lo, mut hi) = (
         Vector2::repeat(f64::INFINITY),
         Vector2::repeat(f64::NEG_INFINITY),
@@ -591,17 +613,18 @@ pub fn model_view(model: &Model, result: &ExerciseResult, rest: &[f64], view: Vi
     for outline in &outlines {
         polyline(&mut o, outline, "#999999", 1.0, "stroke-dasharray=\"4 3\"");
     }
-    for (axis, radius) in &obstacles {
+    for (axis, radius, muscle) in &obstacles {
         // A cylinder's orthographic outline: the rectangle of its diameter along the projected
-        // axis (a circle when the axis points at the viewer), in thin grey so overlapping
-        // obstacles stay apart and the paths over them readable.
+        // axis (a circle when the axis points at the viewer), in thin grey so the paths over it
+        // stay readable.
         let (a, b) = (axis[0], axis[1]);
         let along = b - a;
+        let tag = format!("data-muscle=\"{}\"", crate::format::write::escape(muscle));
         if along.norm() < 1e-3 * radius.max(1e-9) {
             let (x, y) = to_px(&a);
             let _ = writeln!(
                 o,
-                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{:.1}\" fill=\"none\" stroke=\"#999999\" stroke-width=\"0.8\"/>",
+                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{:.1}\" fill=\"none\" stroke=\"#999999\" stroke-width=\"0.8\" {tag}/>",
                 radius * scale
             );
         } else {
@@ -611,16 +634,17 @@ pub fn model_view(model: &Model, result: &ExerciseResult, rest: &[f64], view: Vi
                 &[a + n, b + n, b - n, a - n, a + n],
                 "#999999",
                 0.8,
-                "",
+                &tag,
             );
         }
     }
-    for (centre, radius) in &spheres {
+    for (centre, radius, muscle) in &spheres {
         let (x, y) = to_px(centre);
         let _ = writeln!(
             o,
-            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{:.1}\" fill=\"none\" stroke=\"#999999\" stroke-width=\"0.8\"/>",
-            radius * scale
+            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{:.1}\" fill=\"none\" stroke=\"#999999\" stroke-width=\"0.8\" data-muscle=\"{}\"/>",
+            radius * scale,
+            crate::format::write::escape(muscle)
         );
     }
     for b in &bones {
@@ -657,7 +681,7 @@ pub fn model_view(model: &Model, result: &ExerciseResult, rest: &[f64], view: Vi
     );
     let _ = writeln!(
         o,
-        "<text x=\"10\" y=\"{}\" font-size=\"11\">bones: black, at rest light grey; thorax ellipsoid: dashed; obstacles: grey</text>",
+        "<text x=\"10\" y=\"{}\" font-size=\"11\">bones: black, at rest light grey; thorax ellipsoid: dashed; touched obstacles: grey</text>",
         y + 24.0
     );
     let _ = writeln!(o, "</svg>");
