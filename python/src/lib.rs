@@ -12,7 +12,7 @@ use model_tool::fit::{Fit, Interrupt, Options, Progress};
 use model_tool::format::document::Method;
 use model_tool::format::targets::{Target, read_targets};
 use model_tool::model::MuscleParameter;
-use model_tool::report::provenance::{Input, Provenance, fit_options, sha256_hex};
+use model_tool::report::provenance::{Provenance, fit_options};
 use model_tool::report::simulation::pretty;
 use model_tool::simulation::{Simulation, SimulationError};
 use model_tool::static_simulation::StaticSimulation;
@@ -252,16 +252,15 @@ fn method(
     targets: &[Target],
     chosen: Option<&str>,
 ) -> PyResult<Method> {
-    let chosen = match chosen {
-        None => None,
-        Some("thesis") => Some(Method::Thesis),
-        Some("static") => Some(Method::Static),
-        Some(other) => {
-            return Err(PyValueError::new_err(format!(
-                "method must be 'thesis' or 'static', not '{other}'"
-            )));
-        }
-    };
+    // The format's own keyword reading, as for a protocol's `method` attribute.
+    let chosen = chosen
+        .map(|m| {
+            use model_tool::format::value::Value;
+            Method::parse(m).map_err(|(why, _)| {
+                PyValueError::new_err(format!("method: expected {}; {why}", Method::EXPECTED))
+            })
+        })
+        .transpose()?;
     model_tool::simulation::method_of(&model.model, targets, chosen).map_err(|e| {
         model_error(
             py,
@@ -301,21 +300,14 @@ fn provenance(
     model: &Model,
     targets: &SourceFile,
 ) -> Provenance {
-    Provenance {
-        tool_version: env!("CARGO_PKG_VERSION").to_string(),
-        command_line: call,
+    Provenance::of(
+        call,
         options,
-        inputs: vec![
-            Input {
-                path: model.path.clone(),
-                sha256: sha256_hex(model.text.as_bytes()),
-            },
-            Input {
-                path: targets.name.clone(),
-                sha256: sha256_hex(targets.text.as_bytes()),
-            },
+        &[
+            (&model.path, model.text.as_bytes()),
+            (&targets.name, targets.text.as_bytes()),
         ],
-    }
+    )
 }
 
 /// `model-tool simulate --format json`, as JSON text.

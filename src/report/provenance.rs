@@ -39,21 +39,32 @@ impl Provenance {
         options: serde_json::Value,
         inputs: &[&Path],
     ) -> std::io::Result<Provenance> {
-        let inputs = inputs
+        let read = inputs
             .iter()
-            .map(|p| {
-                Ok(Input {
-                    path: p.display().to_string(),
-                    sha256: sha256_hex(&std::fs::read(p)?),
-                })
-            })
+            .map(|p| Ok((p.display().to_string(), std::fs::read(p)?)))
             .collect::<std::io::Result<Vec<_>>>()?;
-        Ok(Provenance {
+        let named: Vec<(&str, &[u8])> = read.iter().map(|(n, b)| (n.as_str(), &b[..])).collect();
+        Ok(Provenance::of(command_line, options, &named))
+    }
+
+    /// The provenance of a run whose inputs were read already: (name, bytes) each.
+    pub fn of(
+        command_line: Vec<String>,
+        options: serde_json::Value,
+        inputs: &[(&str, &[u8])],
+    ) -> Provenance {
+        Provenance {
             tool_version: env!("CARGO_PKG_VERSION").to_string(),
             command_line,
             options,
-            inputs,
-        })
+            inputs: inputs
+                .iter()
+                .map(|(path, bytes)| Input {
+                    path: path.to_string(),
+                    sha256: sha256_hex(bytes),
+                })
+                .collect(),
+        }
     }
 
     /// Adds itself to `json` (a JSON document, an object) as `"provenance"`.
