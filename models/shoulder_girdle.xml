@@ -11,6 +11,7 @@
       <mass_center>0.0983 0.0167 0.0042</mass_center>
       <inertia>6.4e-6 2.63e-5 2.43e-5 6.7e-6 9.5e-6 -2.9e-6</inertia>
       <Marker name="SC" location="0.0236 0.022 0.0033"/>
+      <Outline markers="SC AC"/>
     </Body>
     <Body name="scapula">
       <mass>0.7054</mass>
@@ -20,6 +21,7 @@
       <Marker name="AA" location="-0.0093 -0.0086 0.0313"/>
       <Marker name="TS" location="-0.1297 -0.0086 0.0313"/>
       <Marker name="AI" location="-0.1245 -0.126 0.0313"/>
+      <Outline markers="AC AA TS AI"/>
     </Body>
     <Body name="humerus">
       <mass>2.0519</mass>
@@ -30,6 +32,8 @@
       <Marker name="EL" location="0.034 -0.286 0"/>
       <Marker name="EM" location="-0.034 -0.291 0"/>
       <Marker name="elbow" location="0 -0.289 0"/>
+      <Outline markers="GH elbow"/>
+      <Outline markers="EL EM"/>
     </Body>
   </Bodies>
   <Joints>

@@ -127,6 +127,17 @@ const MARKERS: [(&str, &str); 10] = [
     ("mid_elbow", "elbow"),
 ];
 
+/// How the report draws the bones (body, markers): the clavicle from the sternoclavicular to the
+/// acromioclavicular joint, the scapula's outline through its bony landmarks (acromioclavicular
+/// joint, acromial angle, trigonum spinae, inferior angle), the humerus from the joint centre to
+/// the elbow and its epicondyle axis.
+const OUTLINES: [(&str, &[&str]); 4] = [
+    ("clavicle", &["SC", "AC"]),
+    ("scapula", &["AC", "AA", "TS", "AI"]),
+    ("humerus", &["GH", "elbow"]),
+    ("humerus", &["EL", "EM"]),
+];
+
 /// A bundle: its name, the DAS3 elements whose attachment points are averaged, the thesis's
 /// initial Lom, Lst (Tables 6, 7) and Fom (Table 8), m and N, and its obstacle set.
 struct Bundle {
@@ -410,6 +421,14 @@ pub fn shoulder_girdle(das3: &str) -> Result<String, RecipeError> {
             name: s(name.to_string()),
             markers: vec![],
             point_masses: vec![],
+            outlines: OUTLINES
+                .iter()
+                .filter(|(body, _)| *body == name)
+                .map(|(_, markers)| Outline {
+                    markers: s(markers.iter().map(|m| m.to_string()).collect()),
+                    at: At::default(),
+                })
+                .collect(),
             at: At::default(),
             ..b.clone()
         };

@@ -1,14 +1,17 @@
 //! `model-tool report`: every SVG is well-formed and referenced by `index.html`, nothing loads
 //! from a network, the figures' data are snapshotted, and the page renders in a real browser
 //! (Debian's Chromium, headless: `scripts/test.sh` installs it; MODEL_TOOL_NO_BROWSER=1 skips
-//! that part on purpose).
+//! that part on purpose): the model views' bones on their rendered pixels, and the 3-D view
+//! drawn, turned, zoomed and switched by the page's self-test.
+//!
+//! MODEL_TOOL_REVIEW_IMAGES=1 also writes the review screenshots under tests/review/.
 
 mod common;
 
+use common::browser;
 use common::tool;
 use model_tool::report::html::{Scenario, report};
 use model_tool::simulation::Simulation;
-use std::process::Command;
 
 /// Reads every event of `text` as XML; the first error, if any.
 fn xml_error(text: &str) -> Option<String> {
@@ -65,71 +68,47 @@ fn the_report_is_self_contained_well_formed_and_renders() {
             "index.html references a missing {name}"
         );
     }
-    // Nothing from a network: no scripts, no external URLs (the SVG namespace is a name, not a
-    // load).
+    // Nothing from a network: no external URLs, and the one script inline (the SVGs have none;
+    // the SVG namespace is a name, not a load).
     for (name, text) in std::iter::once(("index.html".to_string(), index.clone())).chain(
         svgs.iter()
             .map(|f| (f.to_string(), std::fs::read_to_string(dir.join(f)).unwrap())),
     ) {
         let cleaned = text.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
-        for bad in ["http://", "https://", "<script", "@import", "url("] {
+        for bad in ["http://", "https://", "<script src", "@import", "url("] {
             assert!(!cleaned.contains(bad), "{name} contains {bad}");
         }
+        let scripts = cleaned.matches("<script").count();
+        let expected = if name == "index.html" { 3 } else { 0 };
+        assert_eq!(
+            scripts, expected,
+            "{name}: its scripts (two viewers' data and the viewer)"
+        );
     }
     browser_renders(&dir);
 }
 
-/// Headless Chromium opens index.html without a load error and draws something.
+/// Headless Chromium opens index.html without a load error or console message and draws
+/// something.
 fn browser_renders(dir: &std::path::Path) {
-    let chromium = std::path::Path::new("/usr/bin/chromium");
-    if !chromium.exists() {
-        if std::env::var("MODEL_TOOL_NO_BROWSER").as_deref() == Ok("1") {
-            eprintln!("browser check skipped (MODEL_TOOL_NO_BROWSER=1)");
-            return;
-        }
-        panic!(
-            "Chromium is needed for this test: `bash scripts/test.sh` installs it, or set MODEL_TOOL_NO_BROWSER=1 to skip"
-        );
-    }
-    let shot = dir.join("shot.png");
-    let profile = dir.join("chromium-profile");
-    let out = Command::new(chromium)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--enable-logging=stderr",
-            "--window-size=1200,1600",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .arg(format!("--screenshot={}", shot.display()))
-        .arg(format!("file://{}", dir.join("index.html").display()))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let Some(chromium) = browser::chromium() else {
+        return;
+    };
+    let shot = browser::screenshot(
+        &chromium,
+        &dir.join("index.html"),
+        "",
+        (1200, 1600),
+        &dir.join("shot.png"),
     );
-    let log = String::from_utf8_lossy(&out.stderr);
-    for bad in ["Failed to load resource", "ERR_FILE_NOT_FOUND", "Uncaught"] {
-        assert!(!log.contains(bad), "Chromium reported a page error: {log}");
-    }
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&shot).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut pixels).unwrap();
-    let pixels = &pixels[..info.buffer_size()];
-    let first = &pixels[..4];
-    let differing = pixels.chunks(4).filter(|p| p != &first).count();
+    let first = shot.at(0, 0);
+    let differing = (0..shot.height)
+        .flat_map(|y| (0..shot.width).map(move |x| (x, y)))
+        .filter(|&(x, y)| shot.at(x, y) != first)
+        .count();
     // Not blank: the headings, the chart and the tables cover well over 1 % of the page.
     assert!(
-        differing * 100 > pixels.len() / 4,
+        differing * 100 > shot.width * shot.height,
         "the screenshot is (nearly) blank: {differing} pixels differ"
     );
 }
@@ -198,7 +177,8 @@ fn the_figures_draw_the_simulations_values() {
 
 #[test]
 fn the_views_are_not_mirrored_and_show_the_scapula_against_rest() {
-    use model_tool::report::figures::{Anatomy, View, model_view, scapula_caption};
+    use model_tool::report::model_view::{Anatomy, View, model_view};
+    use model_tool::report::scene::{Scene, scapula_caption};
     let m = common::model_file("models/shoulder_girdle.xml");
     let anatomy = Anatomy::of(&m);
     // The screen's right × up points at the viewer: in front, at the right side, above.
@@ -225,19 +205,19 @@ fn the_views_are_not_mirrored_and_show_the_scapula_against_rest() {
         caption,
         format!("scapula from rest (rad): {}", expected.join(", "))
     );
+    let scene = Scene::of_exercise(&m, e, &rest);
     for view in View::ALL {
-        let svg = model_view(&m, e, &rest, view);
+        let svg = model_view(&m, &scene, view);
         let (what, values) = caption.split_once(": ").unwrap();
         assert!(
             svg.contains(&format!(">{what}:</text>")) && svg.contains(&format!(">{values}</text>")),
             "{view:?}"
         );
-        // One grey bone polyline per joint at rest, beneath the posture's black ones.
-        let grey = svg
-            .matches("stroke=\"#BBBBBB\" stroke-width=\"3.0\"")
-            .count();
-        assert_eq!(grey, m.joints.len(), "{view:?}");
-        assert!(svg.find("#BBBBBB") < svg.find("stroke=\"#000000\" stroke-width=\"3.0\""));
+        // Each bone's outline at rest in grey, beneath the posture's: the default model's four
+        // (clavicle, scapula, humerus shaft and epicondyle axis).
+        assert_eq!(svg.matches("data-rest=").count(), 4, "{view:?}");
+        assert_eq!(svg.matches("data-bone=").count(), 4, "{view:?}");
+        assert!(svg.rfind("data-rest=") < svg.find("data-bone="));
     }
 }
 
@@ -246,7 +226,8 @@ fn a_view_draws_only_the_obstacles_its_paths_touch() {
     use model_tool::kinematics::Frames;
     use model_tool::model::Obstacle;
     use model_tool::path::MusclePaths;
-    use model_tool::report::figures::{View, model_view};
+    use model_tool::report::model_view::{View, model_view};
+    use model_tool::report::scene::Scene;
     let m = common::model_file("models/shoulder_girdle.xml");
     let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
     let rest = model_tool::kinematics::ConstraintSolver::new(&m)
@@ -258,8 +239,9 @@ fn a_view_draws_only_the_obstacles_its_paths_touch() {
         frames.update(&m, &e.coordinates);
         let mut paths = MusclePaths::new(&m);
         paths.update(&m, &frames, false);
+        let scene = Scene::of_exercise(&m, e, &rest);
         for view in View::ALL {
-            let svg = model_view(&m, e, &rest, view);
+            let svg = model_view(&m, &scene, view);
             for (i, muscle) in m.muscles.iter().enumerate() {
                 let count = svg
                     .matches(&format!("data-muscle=\"{}\"", muscle.name))
@@ -287,4 +269,225 @@ fn a_view_draws_only_the_obstacles_its_paths_touch() {
     // Fewer than every obstacle in every view: the untouched ones are left out.
     eprintln!("{touched} touching paths, {drawn} of {every} obstacle outlines over 36 views");
     assert!(touched > 0 && drawn < every);
+}
+
+/// The `points` of the SVG element carrying `tag`, in px.
+fn element_points(svg: &str, tag: &str) -> Vec<(f64, f64)> {
+    let line = svg
+        .lines()
+        .find(|l| l.contains(tag))
+        .unwrap_or_else(|| panic!("no element with {tag}"));
+    let points = line
+        .split("points=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap();
+    points
+        .split(' ')
+        .map(|p| {
+            let (x, y) = p.split_once(',').unwrap();
+            (x.parse().unwrap(), y.parse().unwrap())
+        })
+        .collect()
+}
+
+fn hex(colour: &str) -> [u8; 3] {
+    let v = |k: usize| u8::from_str_radix(&colour[1 + 2 * k..3 + 2 * k], 16).unwrap();
+    [v(0), v(1), v(2)]
+}
+
+/// Within 8 of `colour` in every channel (anti-aliasing leaves the middle of a line exact).
+fn near(pixel: [u8; 3], colour: [u8; 3]) -> bool {
+    pixel.iter().zip(colour).all(|(&p, c)| p.abs_diff(c) <= 8)
+}
+
+/// Where review images go: tests/review/ when asked for, else the test's own folder.
+fn review_dir(dir: &std::path::Path) -> std::path::PathBuf {
+    if std::env::var("MODEL_TOOL_REVIEW_IMAGES").as_deref() == Ok("1") {
+        let review = common::root("tests/review");
+        std::fs::create_dir_all(&review).unwrap();
+        review
+    } else {
+        dir.to_path_buf()
+    }
+}
+
+#[test]
+fn the_views_draw_recognisable_bones_in_a_browser() {
+    use model_tool::kinematics::Frames;
+    use model_tool::report::model_view::{BONE, BONE_FILL, View, model_view};
+    use model_tool::report::scene::{BoneShape, Scene};
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
+    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
+        .unwrap()
+        .default_pose;
+    let dir = common::test_dir("views");
+    let review = review_dir(&dir);
+    let chromium = browser::chromium();
+    for exercise in ["elev_mid", "pro_mid"] {
+        let e = s.exercises.iter().find(|e| e.exercise == exercise).unwrap();
+        let scene = Scene::of_exercise(&m, e, &rest);
+        // The humerus's segment runs from the GH marker to the elbow's at the posture.
+        let mut frames = Frames::new(&m);
+        frames.update(&m, &e.coordinates);
+        let humerus = scene
+            .bones
+            .iter()
+            .find(|b| b.body == "humerus" && b.shape == BoneShape::Segment && b.markers[0] == "GH")
+            .unwrap();
+        for (name, p) in humerus.markers.iter().zip(&humerus.points) {
+            let mk = &m.markers[m.marker_index(name).unwrap()];
+            let at = frames.point(mk.body, &mk.location);
+            assert!((at - nalgebra::Vector3::from(*p)).norm() < 1e-12, "{name}");
+        }
+        let Some(chromium) = &chromium else {
+            continue;
+        };
+        for view in View::ALL {
+            let svg = model_view(&m, &scene, view);
+            let file = dir.join(format!("{exercise}_{}.svg", view.name()));
+            std::fs::write(&file, &svg).unwrap();
+            let png = review.join(format!("{exercise}_{}.png", view.name()));
+            let shot = browser::screenshot(chromium, &file, "", (480, 590), &png);
+            let what = format!("{exercise}, {} view", view.name());
+            // The bone colour along GH → elbow: 17 points from 10 % to 90 % of the way; paths
+            // crossing the shaft may cover a few.
+            let ends = element_points(&svg, "data-bone=\"humerus\" data-markers=\"GH elbow\"");
+            let (a, b) = (ends[0], ends[1]);
+            let on_bone = (0..17)
+                .filter(|&k| {
+                    let t = 0.1 + 0.05 * k as f64;
+                    let x = a.0 + t * (b.0 - a.0);
+                    let y = a.1 + t * (b.1 - a.1);
+                    near(shot.at(x.round() as usize, y.round() as usize), hex(BONE))
+                })
+                .count();
+            assert!(
+                on_bone >= 13,
+                "{what}: {on_bone} of 17 points along the humerus are bone"
+            );
+            // The scapula's fill at its outline's centroid (by area), over a 5 × 5 px patch.
+            let outline = element_points(&svg, "data-bone=\"scapula\"");
+            let n = outline.len();
+            let (mut area, mut cx, mut cy) = (0.0, 0.0, 0.0);
+            for k in 0..n {
+                let (p, q) = (outline[k], outline[(k + 1) % n]);
+                let cross = p.0 * q.1 - q.0 * p.1;
+                area += cross / 2.0;
+                cx += (p.0 + q.0) * cross;
+                cy += (p.1 + q.1) * cross;
+            }
+            let (cx, cy) = (cx / (6.0 * area), cy / (6.0 * area));
+            let filled = (-2..=2)
+                .flat_map(|dy| (-2..=2).map(move |dx| (dx, dy)))
+                .filter(|&(dx, dy)| {
+                    let x = (cx.round() as i64 + dx) as usize;
+                    let y = (cy.round() as i64 + dy) as usize;
+                    near(shot.at(x, y), hex(BONE_FILL))
+                })
+                .count();
+            assert!(
+                filled >= 13,
+                "{what}: {filled} of 25 pixels at the scapula's centroid are its fill"
+            );
+            // Exactly the touched obstacles are drawn.
+            assert_eq!(
+                svg.matches("data-muscle=").count(),
+                scene.obstacles.len(),
+                "{what}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_3d_view_draws_turns_zooms_and_switches_in_a_browser() {
+    use model_tool::report::scene::Scene;
+    use model_tool::report::viewer;
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let targets = common::garner_shim_targets(&m);
+    let s = Simulation::run(&m, &targets, false).unwrap();
+    let statics =
+        model_tool::static_simulation::StaticSimulation::run(&m, &targets, false).unwrap();
+    let dir = common::test_dir("viewer");
+    let (files, _) = report(
+        &[Scenario {
+            name: "initial",
+            model: &m,
+            simulation: &s,
+        }],
+        None,
+        "",
+    )
+    .unwrap();
+    for (name, text) in &files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    let static_index = model_tool::report::static_html::index(
+        &[model_tool::report::static_html::StaticScenario {
+            name: "initial",
+            model: &m,
+            simulation: &statics,
+        }],
+        None,
+        "",
+    );
+    std::fs::write(dir.join("static.html"), &static_index).unwrap();
+    // The viewer alone, for the review images.
+    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
+        .unwrap()
+        .default_pose;
+    let scenes: Vec<Scene> = s
+        .exercises
+        .iter()
+        .map(|e| Scene::of_exercise(&m, e, &rest))
+        .collect();
+    std::fs::write(
+        dir.join("viewer.html"),
+        format!(
+            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>viewer</title></head><body style=\"margin:8px;font-family:sans-serif\">\n{}<script>\n{}</script></body></html>\n",
+            viewer::viewer(&m, &scenes),
+            viewer::SCRIPT
+        ),
+    )
+    .unwrap();
+    let Some(chromium) = browser::chromium() else {
+        return;
+    };
+    for page in ["index.html", "static.html"] {
+        let dom = browser::dom(&chromium, &dir.join(page), "#selftest");
+        let json = dom
+            .split("<pre id=\"viewer-selftest\">")
+            .nth(1)
+            .and_then(|r| r.split("</pre>").next())
+            .unwrap_or_else(|| panic!("{page}: the self-test wrote no result"));
+        let result: serde_json::Value = serde_json::from_str(json).unwrap();
+        assert_eq!(result["errors"], serde_json::json!([]), "{page}");
+        let viewers = result["viewers"].as_array().unwrap();
+        assert_eq!(viewers.len(), 1, "{page}");
+        let v = &viewers[0];
+        let pixels = v["width"].as_f64().unwrap() * v["height"].as_f64().unwrap();
+        let share = |key: &str| v[key].as_f64().unwrap() / pixels;
+        // Drawn: bones, paths and the ellipsoid cover over 5 % of the canvas; a 60 px drag, a
+        // zoom and the next exercise each change over 1 % of it.
+        assert!(share("drawn") > 0.05, "{page}: {v}");
+        for key in ["dragged", "zoomed", "switched"] {
+            assert!(share(key) > 0.01, "{page}: {key}: {v}");
+        }
+    }
+    let review = review_dir(&dir);
+    for (fragment, name) in [("", "viewer_3d.png"), ("#selftest", "viewer_3d_turned.png")] {
+        let shot = browser::screenshot(
+            &chromium,
+            &dir.join("viewer.html"),
+            fragment,
+            (660, 600),
+            &review.join(name),
+        );
+        let first = shot.at(0, 0);
+        assert!((0..shot.height).any(|y| (0..shot.width).any(|x| shot.at(x, y) != first)));
+    }
 }

@@ -57,9 +57,20 @@ fn marker() -> impl Strategy<Value = Marker> {
     })
 }
 
+fn outline() -> impl Strategy<Value = Outline> {
+    proptest::collection::vec(token(), 1..5).prop_map(|markers| Outline {
+        markers: s(markers),
+        at: At::default(),
+    })
+}
+
 fn body() -> impl Strategy<Value = Body> {
-    let ground =
-        (name(), proptest::collection::vec(marker(), 0..3)).prop_map(|(n, markers)| Body {
+    let ground = (
+        name(),
+        proptest::collection::vec(marker(), 0..3),
+        proptest::collection::vec(outline(), 0..2),
+    )
+        .prop_map(|(n, markers, outlines)| Body {
             name: s(n),
             ground: Some(s(true)),
             mass: None,
@@ -67,6 +78,7 @@ fn body() -> impl Strategy<Value = Body> {
             inertia: None,
             point_masses: vec![],
             markers,
+            outlines,
             at: At::default(),
         });
     let moving = (
@@ -77,8 +89,9 @@ fn body() -> impl Strategy<Value = Body> {
         [finite(), finite(), finite(), finite(), finite(), finite()],
         proptest::collection::vec((name(), v3(), finite()), 0..2),
         proptest::collection::vec(marker(), 0..3),
+        proptest::collection::vec(outline(), 0..2),
     )
-        .prop_map(|(n, g, m, c, i, pm, markers)| Body {
+        .prop_map(|(n, g, m, c, i, pm, markers, outlines)| Body {
             name: s(n),
             ground: g.map(s),
             mass: Some(s(m)),
@@ -94,6 +107,7 @@ fn body() -> impl Strategy<Value = Body> {
                 })
                 .collect(),
             markers,
+            outlines,
             at: At::default(),
         });
     prop_oneof![ground, moving]

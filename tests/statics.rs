@@ -439,7 +439,8 @@ fn a_static_fit_lowers_the_error_and_changes_only_the_muscle_parameters() {
 }
 
 /// `report --method static`: one self-contained page, the activations of every muscle at every
-/// exercise shaded from white (passive) to vermillion (full), the contact forces in blue.
+/// exercise shaded from white (passive) to vermillion (full), the contact forces in blue, the
+/// model views with each path as wide as its activation.
 #[test]
 fn the_static_report_shades_the_activations() {
     let dir = common::test_dir("static_report");
@@ -459,7 +460,24 @@ fn the_static_report_shades_the_activations() {
         .collect();
     assert_eq!(names, ["index.html"]);
     let html = std::fs::read_to_string(dir.join("r/index.html")).unwrap();
-    assert!(!html.contains("http://") && !html.contains("https://") && !html.contains("<script"));
+    // Nothing from a network (the SVG namespace is a name); the viewer's script inline.
+    let cleaned = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
+    for bad in ["http://", "https://", "<script src", "<img"] {
+        assert!(!cleaned.contains(bad), "{bad}");
+    }
+    // The model at each maximum, inline: 12 exercises × 3 views, and one 3-D view.
+    assert_eq!(html.matches("<svg ").count(), 36);
+    assert_eq!(html.matches("class=\"viewer\"").count(), 1);
+    // A path is as wide as its activation: the levator, fully active in elev_lo (the first
+    // exercise, whose anterior view comes first), is vermillion at 3.75 px.
+    let lvs = html
+        .lines()
+        .find(|l| l.contains("data-path=\"lvs\""))
+        .unwrap();
+    assert!(
+        lvs.contains("stroke=\"#D55E00\" stroke-width=\"3.75\""),
+        "{lvs}"
+    );
     // Full activation is vermillion, none white; the levator is fully active in elev_lo.
     assert!(html.contains("<th>lvs</th><td style=\"background:#d55e00;color:#fff\">1.00</td>"));
     assert!(html.contains("background:#ffffff;color:#111\">0.00</td>"));

@@ -13,7 +13,7 @@ use model_tool::format::xml_schema;
 use std::path::PathBuf;
 
 /// The corpus cases an XSD 1.0 cannot reject, as docs/format.md ("XML Schema") lists them.
-const BEYOND_AN_XSD: [&str; 37] = [
+const BEYOND_AN_XSD: [&str; 39] = [
     "angle_axes_parallel",
     "constraint_one_point",
     "constraint_point_on_ellipsoid_body",
@@ -42,6 +42,8 @@ const BEYOND_AN_XSD: [&str; 37] = [
     "no_ground_body",
     "obstacle_on_missing_body",
     "orphan_body",
+    "outline_one_marker",
+    "outline_unknown_marker",
     "overflow_number",
     "parameter_above_bound",
     "pennation_out_of_range",

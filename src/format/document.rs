@@ -67,7 +67,7 @@ pub struct Document {
 
 /// `<Body>`: a rigid body with its frame, inertial properties and markers.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[schemars(extend("x-xml" = {"sequence": ["mass", "mass_center", "inertia", "point_masses", "markers"]}))]
+#[schemars(extend("x-xml" = {"sequence": ["mass", "mass_center", "inertia", "point_masses", "markers", "outlines"]}))]
 #[serde(deny_unknown_fields)]
 pub struct Body {
     pub name: Spanned<String>,
@@ -94,6 +94,10 @@ pub struct Body {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     #[schemars(extend("x-xml" = {"element": "Marker"}))]
     pub markers: Vec<Marker>,
+    /// `<Outline>`: how the report draws this body, by markers of the model.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[schemars(extend("x-xml" = {"element": "Outline"}))]
+    pub outlines: Vec<Outline>,
     #[serde(skip)]
     #[schemars(skip)]
     pub at: At,
@@ -120,6 +124,19 @@ pub struct Marker {
     pub name: Spanned<String>,
     /// m, in the body frame.
     pub location: Spanned<Vec3>,
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub at: At,
+}
+
+/// `<Outline markers>`: the body's shape in the report's drawings, through markers of the model
+/// (on this or another body) at the posture: two markers are a thick segment (a long bone), three
+/// or more a filled polygon (a flat bone). A body without one is drawn by its joint centres.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Outline {
+    /// Marker names, space-separated, at least two, each once.
+    pub markers: Spanned<Vec<String>>,
     #[serde(skip)]
     #[schemars(skip)]
     pub at: At,

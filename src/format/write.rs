@@ -229,6 +229,7 @@ fn write_body(o: &mut Out, b: &Body) {
         && b.inertia.is_none()
         && b.point_masses.is_empty()
         && b.markers.is_empty()
+        && b.outlines.is_empty()
     {
         return o.empty(tag);
     }
@@ -250,6 +251,9 @@ fn write_body(o: &mut Out, b: &Body) {
                 .attr("name", &m.name)
                 .attr("location", &m.location),
         );
+    }
+    for l in &b.outlines {
+        o.empty(Tag::new("Outline").attr("markers", &l.markers));
     }
     o.close("Body");
 }

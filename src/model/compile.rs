@@ -275,6 +275,7 @@ impl Compiler {
                         mass: p.mass.value,
                     });
                 }
+                let outlines = self.outlines(b, &what);
                 if b.ground.as_ref().is_some_and(|g| g.value) {
                     // Inertial properties on the ground were reported by the reader.
                     return Some(Body {
@@ -283,6 +284,7 @@ impl Compiler {
                         mass_center: Vector3::zeros(),
                         inertia: Matrix3::zeros(),
                         point_masses,
+                        outlines,
                         joint: None,
                     });
                 }
@@ -309,10 +311,53 @@ impl Compiler {
                         .as_ref()
                         .map_or_else(Matrix3::zeros, |i| inertia_matrix(i.value)),
                     point_masses,
+                    outlines,
                     joint: None,
                 })
             })
             .collect()
+    }
+
+    /// A body's outlines as marker indices: each names at least two markers of the model, each
+    /// once.
+    fn outlines(&mut self, b: &doc::Body, what: &str) -> Vec<Vec<usize>> {
+        let mut out = Vec::new();
+        for l in &b.outlines {
+            let names = &l.markers;
+            if names.value.len() < 2 {
+                self.d.error(
+                    names.span,
+                    format!(
+                        "{what}: outline: needs at least 2 markers (2 draw a segment, 3 or more a filled polygon), found {}",
+                        names.value.len()
+                    ),
+                );
+                continue;
+            }
+            let mut markers = Vec::new();
+            for (k, name) in names.value.iter().enumerate() {
+                if names.value[..k].contains(name) {
+                    self.d.error(
+                        names.span,
+                        format!("{what}: outline: marker '{name}' is listed twice"),
+                    );
+                    continue;
+                }
+                let named = Spanned::new(name.clone(), names.span);
+                if let Some(i) = self.resolve(
+                    "marker",
+                    Table::Markers,
+                    &named,
+                    &format!("{what}: outline"),
+                ) {
+                    markers.push(i);
+                }
+            }
+            if markers.len() == names.value.len() {
+                out.push(markers);
+            }
+        }
+        out
     }
 
     fn ground(&mut self, d: &doc::Document) -> Option<BodyIndex> {

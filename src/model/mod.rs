@@ -55,6 +55,9 @@ pub struct Body {
     /// Inertia about the mass centre, body frame, kg·m².
     pub inertia: Matrix3<f64>,
     pub point_masses: Vec<PointMass>,
+    /// How the report draws it (`<Outline>`): per outline, the markers it runs through; two are
+    /// a segment, more a filled polygon.
+    pub outlines: Vec<Vec<MarkerIndex>>,
     /// The joint whose child this body is (`None` for the ground).
     pub joint: Option<JointIndex>,
 }

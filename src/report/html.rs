@@ -1,11 +1,13 @@
-//! The HTML report: `index.html` with the figures (SVG files beside it, referenced by name) and
-//! the thesis-format tables, self-contained (no scripts, fonts or anything else from a network).
+//! The HTML report: `index.html` with the figures (SVG files beside it, referenced by name), a
+//! 3-D view per scenario and the thesis-format tables, self-contained (its one script is inline;
+//! no fonts or anything else from a network).
 
-use super::figures::{
-    FigureError, ForceFigure, LENGTH_BAND, MuscleFigure, Scale, View, model_view,
-};
+use super::figures::{FigureError, ForceFigure, LENGTH_BAND, MuscleFigure, Scale};
+use super::model_view::{View, model_view};
 use super::provenance::Provenance;
+use super::scene::Scene;
 use super::simulation::to_tables;
+use super::viewer;
 use crate::format::write::escape;
 use crate::model::Model;
 use crate::simulation::Simulation;
@@ -109,10 +111,16 @@ pub fn report(
         let rest = crate::kinematics::ConstraintSolver::new(m)
             .map_err(|e| FigureError(e.to_string()))?
             .default_pose;
-        for e in &s.simulation.exercises {
+        let scenes: Vec<Scene> = s
+            .simulation
+            .exercises
+            .iter()
+            .map(|e| Scene::of_exercise(m, e, &rest))
+            .collect();
+        for (e, scene) in s.simulation.exercises.iter().zip(&scenes) {
             for view in View::ALL {
                 let file = format!("{}_{}_{}.svg", s.name, e.exercise, view.name());
-                files.push((file.clone(), model_view(m, e, &rest, view)));
+                files.push((file.clone(), model_view(m, scene, view)));
                 let _ = writeln!(
                     body,
                     "<img src=\"{file}\" alt=\"{} at {}, {} view\">",
@@ -124,7 +132,8 @@ pub fn report(
         }
         let _ = writeln!(
             body,
-            "</div>\n<h3>Tables</h3>\n<pre>{}</pre>",
+            "</div>\n<h3>The model in 3-D</h3>\n{}<h3>Tables</h3>\n<pre>{}</pre>",
+            viewer::viewer(m, &scenes),
             escape(&to_tables(m, s.simulation))
         );
     }
@@ -139,6 +148,7 @@ pub fn report(
     if let Some(p) = provenance {
         index.push_str(&p.html_footer());
     }
+    let _ = writeln!(index, "<script>\n{}</script>", viewer::SCRIPT);
     index.push_str("</body>\n</html>\n");
     files.insert(0, ("index.html".into(), index));
     Ok((files, FigureData { forces, muscles }))

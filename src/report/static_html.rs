@@ -1,10 +1,14 @@
-//! The HTML report of static-method scenarios: `index.html` alone, self-contained (no scripts,
-//! fonts or images from anywhere), with per scenario the forces and their errors, the
-//! activations as a heat map, the thorax's contact forces, the stabilised joints' reactions and
-//! the scapula's rotations at the maxima, then the tables as text.
+//! The HTML report of static-method scenarios: `index.html` alone, self-contained (the model
+//! views inline, its one script inline, no fonts or images from anywhere), with per scenario the
+//! forces and their errors, the activations as a heat map, the thorax's contact forces, the
+//! model at each maximum (paths as wide as their activation) and in a 3-D view, the stabilised
+//! joints' reactions and the scapula's rotations at the maxima, then the tables as text.
 
+use super::model_view::{View, model_view};
 use super::provenance::Provenance;
+use super::scene::Scene;
 use super::statics::to_tables;
+use super::viewer;
 use crate::format::write::escape;
 use crate::model::Model;
 use crate::simulation::contact_points;
@@ -76,10 +80,11 @@ pub fn index(
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>model-tool report (static method): {t}</title>\n<style>\nbody {{ font-family: sans-serif; margin: 2em; color: #111; }}\ntable {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 12px; }}\nth, td {{ border: 1px solid #ddd; padding: 2px 6px; text-align: right; }}\nth {{ background: #f2f2f2; }}\npre {{ font-size: 12px; overflow-x: auto; background: #f7f7f7; padding: 1em; }}\n</style>\n</head>\n<body>\n<h1>model-tool report (static method): {t}</h1>\n<p>Each exercise's force is the largest the muscles hold in static equilibrium with the thorax only pushing the scapula and the stabilised joints held (docs/method.md §8); the pattern shown is the least effort reaching it.</p>",
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>model-tool report (static method): {t}</title>\n<style>\nbody {{ font-family: sans-serif; margin: 2em; color: #111; }}\ntable {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 12px; }}\nth, td {{ border: 1px solid #ddd; padding: 2px 6px; text-align: right; }}\nth {{ background: #f2f2f2; }}\npre {{ font-size: 12px; overflow-x: auto; background: #f7f7f7; padding: 1em; }}\n.views svg {{ width: 32%; height: auto; border: 1px solid #ddd; margin: 0.5em 0; }}\n</style>\n</head>\n<body>\n<h1>model-tool report (static method): {t}</h1>\n<p>Each exercise's force is the largest the muscles hold in static equilibrium with the thorax only pushing the scapula and the stabilised joints held (docs/method.md §8); the pattern shown is the least effort reaching it.</p>",
         t = escape(title)
     );
     o.push_str(section);
+    let mut views = false;
     for s in scenarios {
         let sim = s.simulation;
         let exercises: Vec<&str> = sim.exercises.iter().map(|e| e.exercise()).collect();
@@ -159,6 +164,29 @@ pub fn index(
             PUSH,
             1,
         );
+        // Rest: the default pose with the constraints solved; without one, no views.
+        if let Ok(solver) = crate::kinematics::ConstraintSolver::new(s.model) {
+            let scenes: Vec<Scene> = sim
+                .exercises
+                .iter()
+                .map(|e| Scene::of_static(s.model, e, &solver.default_pose))
+                .collect();
+            let _ = writeln!(
+                o,
+                "<h3>The model at each maximum</h3>\n<p>Paths vermillion where active (a &gt; 0.05), blue where passive, as wide as their activation; the bones at rest in grey.</p>\n<div class=\"views\">"
+            );
+            for scene in &scenes {
+                for view in View::ALL {
+                    o.push_str(&model_view(s.model, scene, view));
+                }
+            }
+            let _ = writeln!(
+                o,
+                "</div>\n<h3>The model in 3-D</h3>\n{}",
+                viewer::viewer(s.model, &scenes)
+            );
+            views = true;
+        }
         let _ = writeln!(
             o,
             "<h3>Tables</h3>\n<pre>{}</pre>",
@@ -167,6 +195,9 @@ pub fn index(
     }
     if let Some(p) = provenance {
         o.push_str(&p.html_footer());
+    }
+    if views {
+        let _ = writeln!(o, "<script>\n{}</script>", viewer::SCRIPT);
     }
     o.push_str("</body>\n</html>\n");
     o

@@ -1,4 +1,4 @@
-//! Bodies: `<Body>` with its `<PointMass>`es and `<Marker>`s.
+//! Bodies: `<Body>` with its `<PointMass>`es, `<Marker>`s and `<Outline>`s.
 
 use super::{Reader, Shape};
 use crate::format::document::*;
@@ -14,7 +14,14 @@ impl Reader<'_> {
             &what,
             &Shape {
                 attributes: &["name", "ground"],
-                children: &["mass", "mass_center", "inertia", "PointMass", "Marker"],
+                children: &[
+                    "mass",
+                    "mass_center",
+                    "inertia",
+                    "PointMass",
+                    "Marker",
+                    "Outline",
+                ],
             },
             false,
         );
@@ -30,6 +37,10 @@ impl Reader<'_> {
         let markers = el
             .children_named("Marker")
             .filter_map(|c| self.marker(c, &what))
+            .collect();
+        let outlines = el
+            .children_named("Outline")
+            .filter_map(|c| self.outline(c, &what))
             .collect();
         // The ground is fixed and has no inertia; every other body needs all of it.
         const INERTIAL: [&str; 3] = ["mass", "mass_center", "inertia"];
@@ -85,6 +96,7 @@ impl Reader<'_> {
             inertia,
             point_masses,
             markers,
+            outlines,
             at: At(el.span),
         })
     }
@@ -127,6 +139,24 @@ impl Reader<'_> {
         Some(Marker {
             name: name?,
             location: location.or_poison(),
+            at: At(el.span),
+        })
+    }
+
+    pub(super) fn outline(&mut self, el: &Element, owner: &str) -> Option<Outline> {
+        let what = format!("{owner}: outline");
+        self.check_shape(
+            el,
+            &what,
+            &Shape {
+                attributes: &["markers"],
+                children: &[],
+            },
+            false,
+        );
+        let markers = self.req_attr::<Vec<String>>(el, "markers", &what, "");
+        Some(Outline {
+            markers: markers?,
             at: At(el.span),
         })
     }

@@ -48,6 +48,7 @@ impl Importer {
             inertia: Some(s(inertia)),
             point_masses: vec![],
             markers: vec![],
+            outlines: vec![],
             at: At(b.span),
         }
     }

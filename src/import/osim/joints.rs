@@ -297,6 +297,7 @@ impl Importer {
                         inertia: None,
                         point_masses: vec![],
                         markers: vec![],
+                        outlines: vec![],
                         at: At::default(),
                     },
                 );
