@@ -16,7 +16,7 @@ fn postures() -> Vec<StaticPosture> {
     common::garner_shim_targets(&m)
         .iter()
         .flat_map(|t| {
-            let family = sim.family(t).unwrap();
+            let family = sim.traced(t).unwrap();
             let stabilised = m.protocols[family.protocol].stabilised.clone();
             family
                 .trace

@@ -26,7 +26,7 @@ impl StaticSimulation {
     ) -> Result<StaticSimulation, SimulationError> {
         let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
         let exercises = crate::parallel::try_map(targets, |t| {
-            let family = sim.family(t)?;
+            let family = sim.traced(t)?;
             let stabilised = &model.protocols[family.protocol].stabilised;
             sim.static_maximum(&family, stabilised)
         })?;

@@ -24,7 +24,7 @@ fn run(m: &Model) -> Vec<StaticResult> {
     garner_shim_targets(m)
         .iter()
         .map(|t| {
-            let family = sim.family(t).unwrap();
+            let family = sim.traced(t).unwrap();
             sim.static_maximum(&family, &stabilised(m)).unwrap()
         })
         .collect()
@@ -102,6 +102,97 @@ fn each_static_maximum_is_in_equilibrium_with_a_pushing_thorax() {
             names.join(", ")
         );
     }
+}
+
+/// The printed limits are F*'s rates: each external moment's and each muscle's full and passive
+/// forces' rate lies between F*'s one-sided differences (F* is concave in both; they differ only where
+/// the optimal vertex is degenerate), re-solving the programme at the maximum's posture.
+#[test]
+fn what_limits_each_force_is_its_rate_of_change() {
+    use model_tool::exercise::statics::programme;
+    let m = model_file("models/shoulder_girdle.xml");
+    let (mut moments, mut muscles) = (0, 0);
+    for r in run(&m) {
+        let eq = &r.posture.equilibrium;
+        let bounds = &r.posture.bounds;
+        let f = r.force();
+        let within = |rate: f64, up: f64, down: f64, what: &str| {
+            let (lo, hi) = (up.min(down), up.max(down));
+            let slack = 1e-6 * rate.abs().max(1.0);
+            assert!(
+                rate >= lo - slack && rate <= hi + slack,
+                "{} {what}: rate {rate}, one-sided {up} and {down}",
+                r.exercise()
+            );
+        };
+        const STEP: f64 = 1e-4;
+        for (q, rate) in r.force_per_moment() {
+            // An external moment τ at q adds to the row: Σ … + τ_gravity + τ = 0.
+            let at = |tau: f64| {
+                let mut moved = eq.clone();
+                moved.columns.gravity[q] += tau;
+                programme::largest(&moved, bounds).unwrap().force
+            };
+            within(
+                rate,
+                (at(STEP) - f) / STEP,
+                (f - at(-STEP)) / STEP,
+                &m.coordinates[q].name,
+            );
+            moments += 1;
+        }
+        for (i, muscle) in m.muscles.iter().enumerate() {
+            // A muscle whose activation changes nothing (a range under programme::span's floor)
+            // has its rate split between its two equal bounds; their sum is its rate.
+            if bounds.active[i] - bounds.passive[i] <= 1e-9 * bounds.active[i].abs().max(1.0) {
+                let both = r.posture.largest.per_active[i] + r.posture.largest.per_passive[i];
+                let at = |d: f64| {
+                    let mut moved = bounds.clone();
+                    moved.active[i] += d;
+                    moved.passive[i] += d;
+                    programme::largest(eq, &moved).unwrap().force
+                };
+                within(
+                    both,
+                    (at(STEP) - f) / STEP,
+                    (f - at(-STEP)) / STEP,
+                    &muscle.name,
+                );
+                muscles += 1;
+                continue;
+            }
+            let at = |da: f64| {
+                let mut moved = bounds.clone();
+                moved.active[i] += da;
+                programme::largest(eq, &moved).unwrap().force
+            };
+            let rate = r.posture.largest.per_active[i];
+            within(
+                rate,
+                (at(STEP) - f) / STEP,
+                (f - at(-STEP)) / STEP,
+                &muscle.name,
+            );
+            // The passive bound below the full one: moved down only as far as the range allows.
+            let step = STEP.min(0.5 * (bounds.active[i] - bounds.passive[i]));
+            if step > 0.0 {
+                let at = |dp: f64| {
+                    let mut moved = bounds.clone();
+                    moved.passive[i] += dp;
+                    programme::largest(eq, &moved).unwrap().force
+                };
+                let rate = r.posture.largest.per_passive[i];
+                within(
+                    rate,
+                    (at(step) - f) / step,
+                    (f - at(-step)) / step,
+                    &muscle.name,
+                );
+            }
+            muscles += 1;
+        }
+    }
+    assert_eq!((moments, muscles), (12 * 5, 12 * 19));
 }
 
 #[test]

@@ -355,8 +355,24 @@ impl<'a> Simulator<'a> {
         )
     }
 
-    /// The traced posture family of `target`, with the geometry at each of its points.
+    /// The traced posture family of `target`, with the thesis method's geometry at each of its
+    /// points.
     pub fn family(&self, target: &Target) -> Result<Family, ExerciseError> {
+        let mut family = self.traced(target)?;
+        // A point where the held motions are degenerate gives no force: it stays out of the
+        // search (None), as an infeasible posture would.
+        family.geometry = family
+            .trace
+            .points
+            .iter()
+            .map(|p| self.geometry_at(family.protocol, &p.q).ok())
+            .collect();
+        Ok(family)
+    }
+
+    /// The traced posture family of `target` without the thesis method's geometry (every point
+    /// `None`): the static method builds its own equilibria there.
+    pub fn traced(&self, target: &Target) -> Result<Family, ExerciseError> {
         let m = self.model;
         let exercise = target.exercise.as_str();
         let protocol =
@@ -382,20 +398,13 @@ impl<'a> Simulator<'a> {
         let trace = posture
             .trace(start)
             .map_err(|d| unreachable(d, Nearest::Unknown))?;
-        // A point where the held motions are degenerate gives no force: it stays out of the
-        // search (None), as an infeasible posture would.
-        let geometry = trace
-            .points
-            .iter()
-            .map(|p| self.geometry_at(protocol, &p.q).ok())
-            .collect();
         Ok(Family {
             target: target.clone(),
             protocol,
             coordinate: posture.family,
             local: vec![OnceLock::new(); trace.points.len()],
+            geometry: vec![None; trace.points.len()],
             trace,
-            geometry,
         })
     }
 

@@ -43,7 +43,7 @@ pub fn families(
 ) -> Result<Vec<StaticFamily>, SimulationError> {
     let sim = Simulator::new(model, gravity).map_err(SimulationError::DefaultPose)?;
     crate::parallel::try_map(targets, |t| {
-        let family = sim.family(t)?;
+        let family = sim.traced(t)?;
         let protocol = family.protocol;
         let stabilised = &model.protocols[protocol].stabilised;
         let points = family

@@ -1,9 +1,10 @@
 //! A static simulation's outputs (docs/method.md §8): the forces and errors, the least-effort
 //! activations (a Table 2 with fractions), the thorax's push on each contact point, the
-//! stabilised joints' reaction moments and the scapula's rotations at the maximum against rest;
-//! as tables and as JSON.
+//! stabilised joints' reaction moments, the scapula's rotations at the maximum against rest, and
+//! what limits each force (the largest-force programme's multipliers); as tables and as JSON.
 
 use super::simulation::column_header;
+use crate::exercise::statics::StaticResult;
 use crate::format::write::format_number;
 use crate::model::Model;
 use crate::simulation::contact_points;
@@ -22,6 +23,12 @@ struct JsonMuscle<'a> {
     musculotendon_length_m: f64,
     /// l/Lom at the muscle's force.
     normalized_fiber_length: f64,
+    /// ∂F*/∂A_m: N of exercise force per N of the muscle's full force (≥ 0; > 0 where the
+    /// muscle at full activation limits the force).
+    force_per_full_force: f64,
+    /// ∂F*/∂P_m: per N of its passive force (≤ 0; < 0 where an antagonist's passive force
+    /// limits it).
+    force_per_passive_force: f64,
 }
 
 #[derive(Serialize)]
@@ -45,6 +52,10 @@ struct JsonExercise<'a> {
     contact_forces: Vec<JsonContact<'a>>,
     /// Per stabilised coordinate, the moment the structures the model leaves out supply, N·m.
     stabilised_reactions_nm: serde_json::Map<String, serde_json::Value>,
+    /// Per free coordinate, ∂F*/∂τ: N of exercise force per N·m of an external moment applied
+    /// there in its positive sense (from the equilibrium row's multiplier; one of several where
+    /// the optimal vertex is degenerate).
+    force_per_moment_n_per_nm: serde_json::Map<String, serde_json::Value>,
     muscles: Vec<JsonMuscle<'a>>,
 }
 
@@ -98,6 +109,7 @@ pub fn to_json_value(model: &Model, s: &StaticSimulation) -> serde_json::Value {
                     })
                     .collect(),
                 stabilised_reactions_nm: by_name(model, e.reactions.iter().copied()),
+                force_per_moment_n_per_nm: by_name(model, e.force_per_moment()),
                 muscles: model
                     .muscles
                     .iter()
@@ -116,12 +128,20 @@ pub fn to_json_value(model: &Model, s: &StaticSimulation) -> serde_json::Value {
                                 0.0,
                             )
                             .fibre,
+                        force_per_full_force: e.posture.largest.per_active[i],
+                        force_per_passive_force: e.posture.largest.per_passive[i],
                     })
                     .collect(),
             })
             .collect(),
     };
     serde_json::to_value(json).expect("results serialise")
+}
+
+/// `v` for a 3-decimal table, a rate that rounds to zero printed without a sign (a muscle on its
+/// passive bound has 0 · a negative rate, or a rounding's −1e-17).
+fn unsigned_zero(v: f64) -> f64 {
+    if v.abs() < 5e-4 { 0.0 } else { v }
 }
 
 /// The static simulation's tables.
@@ -207,7 +227,7 @@ pub fn to_tables(model: &Model, s: &StaticSimulation) -> String {
         header(&mut o, "coordinate", 22);
         for &c in &stabilised {
             // NaN where an exercise's protocol does not stabilise the coordinate.
-            let at = |e: &crate::exercise::statics::StaticResult| {
+            let at = |e: &StaticResult| {
                 e.reactions
                     .iter()
                     .find(|r| r.0 == c)
@@ -222,6 +242,83 @@ pub fn to_tables(model: &Model, s: &StaticSimulation) -> String {
             );
         }
     }
+    // What limits each force: the programme's multipliers.
+    let mut free: Vec<usize> = s
+        .exercises
+        .iter()
+        .flat_map(|e| e.posture.equilibrium.free.iter().copied())
+        .collect();
+    free.sort_unstable();
+    free.dedup();
+    let _ = writeln!(
+        o,
+        "\nWhat limits the force: N of force per N·m of external moment at each free coordinate (its equilibrium row's multiplier)"
+    );
+    header(&mut o, "coordinate", 22);
+    for &c in &free {
+        let at = |e: &StaticResult| {
+            e.force_per_moment()
+                .find(|m| m.0 == c)
+                .map_or(f64::NAN, |m| unsigned_zero(m.1))
+        };
+        row(
+            &mut o,
+            &model.coordinates[c].name,
+            22,
+            &mut s.exercises.iter().map(at),
+            3,
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nWhat limits the force: N of force per N of each muscle's full force (> 0: at full activation, its strength limits the force)"
+    );
+    header(&mut o, "muscle", 10);
+    for (i, m) in model.muscles.iter().enumerate() {
+        row(
+            &mut o,
+            &m.name,
+            10,
+            &mut s
+                .exercises
+                .iter()
+                .map(|e| unsigned_zero(e.posture.largest.per_active[i])),
+            3,
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nWhat limits the force: N of force per N of each muscle's passive force (< 0: its passive force, as an antagonist, limits the force)"
+    );
+    header(&mut o, "muscle", 10);
+    for (i, m) in model.muscles.iter().enumerate() {
+        row(
+            &mut o,
+            &m.name,
+            10,
+            &mut s
+                .exercises
+                .iter()
+                .map(|e| unsigned_zero(e.posture.largest.per_passive[i])),
+            3,
+        );
+    }
+    // The first-order force the antagonists' passive forces cost: Σ P_m·∂F*/∂P_m over the
+    // muscles whose passive force limits it.
+    let cost = |e: &StaticResult| -> f64 {
+        let l = &e.posture.largest;
+        (0..model.muscles.len())
+            .map(|i| e.posture.bounds.passive[i] * l.per_passive[i].min(0.0))
+            .sum::<f64>()
+    };
+    let _ = write!(o, "{:<10}", "Σ P·rate");
+    for e in &s.exercises {
+        let _ = write!(o, " {:>9.1}", unsigned_zero(cost(e)));
+    }
+    let _ = writeln!(
+        o,
+        "\n(Σ P·rate: N of force the antagonists' passive forces cost, to first order)"
+    );
     let _ = writeln!(o, "\nThe scapula at the maximum relative to rest (rad)");
     header(&mut o, "coordinate", 22);
     for &(c, rest) in &s.scapula {

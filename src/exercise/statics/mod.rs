@@ -100,6 +100,18 @@ impl StaticResult {
     pub fn coordinates(&self) -> &[f64] {
         &self.posture.q
     }
+    /// What limits the force at each free coordinate: ∂F*/∂τ_q, N of force per N·m of an
+    /// external moment applied at coordinate q (in its positive sense), from the equilibrium
+    /// row's multiplier (the row's right-hand side falls by the moment: −y_q). Where the optimal
+    /// vertex is degenerate this is one supergradient of the concave F*(τ), between its one-sided
+    /// derivatives.
+    pub fn force_per_moment(&self) -> impl Iterator<Item = (CoordinateIndex, f64)> + '_ {
+        let eq = &self.posture.equilibrium;
+        eq.free
+            .iter()
+            .copied()
+            .zip(self.posture.largest.multipliers.iter().map(|y| -y + 0.0))
+    }
 }
 
 /// The static maximum of one exercise.
