@@ -179,7 +179,7 @@ fn the_figures_draw_the_simulations_values() {
 fn the_views_are_not_mirrored_and_show_the_scapula_against_rest() {
     use model_tool::report::model_view::{Anatomy, View, model_view};
     use model_tool::report::scene::{Scene, scapula_caption};
-    let m = common::model_file("models/shoulder_girdle.xml");
+    let (m, s, rest) = default_simulation();
     let anatomy = Anatomy::of(&m);
     // The screen's right × up points at the viewer: in front, at the right side, above.
     for (view, viewer) in [
@@ -190,10 +190,6 @@ fn the_views_are_not_mirrored_and_show_the_scapula_against_rest() {
         let (right, up) = view.axes(&anatomy);
         assert!((right.cross(&up) - viewer).norm() < 1e-12, "{view:?}");
     }
-    let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
-    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
-        .unwrap()
-        .default_pose;
     let e = &s.exercises[0];
     let caption = scapula_caption(&m, &e.coordinates, &rest);
     let mut expected = Vec::new();
@@ -228,11 +224,7 @@ fn a_view_draws_only_the_obstacles_its_paths_touch() {
     use model_tool::path::MusclePaths;
     use model_tool::report::model_view::{View, model_view};
     use model_tool::report::scene::Scene;
-    let m = common::model_file("models/shoulder_girdle.xml");
-    let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
-    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
-        .unwrap()
-        .default_pose;
+    let (m, s, rest) = default_simulation();
     let (mut touched, mut drawn, mut every) = (0, 0, 0);
     for e in &s.exercises {
         let mut frames = Frames::new(&m);
@@ -269,6 +261,16 @@ fn a_view_draws_only_the_obstacles_its_paths_touch() {
     // Fewer than every obstacle in every view: the untouched ones are left out.
     eprintln!("{touched} touching paths, {drawn} of {every} obstacle outlines over 36 views");
     assert!(touched > 0 && drawn < every);
+}
+
+/// The default model, its simulation of the Garner & Shim targets, and its rest pose.
+fn default_simulation() -> (model_tool::model::Model, Simulation, Vec<f64>) {
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
+    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
+        .unwrap()
+        .default_pose;
+    (m, s, rest)
 }
 
 /// The `points` of the SVG element carrying `tag`, in px.
@@ -319,11 +321,7 @@ fn the_views_draw_recognisable_bones_in_a_browser() {
     use model_tool::kinematics::Frames;
     use model_tool::report::model_view::{BONE, BONE_FILL, View, model_view};
     use model_tool::report::scene::{BoneShape, Scene};
-    let m = common::model_file("models/shoulder_girdle.xml");
-    let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
-    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
-        .unwrap()
-        .default_pose;
+    let (m, s, rest) = default_simulation();
     let dir = common::test_dir("views");
     let review = review_dir(&dir);
     let chromium = browser::chromium();
@@ -407,9 +405,8 @@ fn the_views_draw_recognisable_bones_in_a_browser() {
 fn the_3d_view_draws_turns_zooms_and_switches_in_a_browser() {
     use model_tool::report::scene::Scene;
     use model_tool::report::viewer;
-    let m = common::model_file("models/shoulder_girdle.xml");
+    let (m, s, rest) = default_simulation();
     let targets = common::garner_shim_targets(&m);
-    let s = Simulation::run(&m, &targets, false).unwrap();
     let statics =
         model_tool::static_simulation::StaticSimulation::run(&m, &targets, false).unwrap();
     let dir = common::test_dir("viewer");
@@ -437,9 +434,6 @@ fn the_3d_view_draws_turns_zooms_and_switches_in_a_browser() {
     );
     std::fs::write(dir.join("static.html"), &static_index).unwrap();
     // The viewer alone, for the review images.
-    let rest = model_tool::kinematics::ConstraintSolver::new(&m)
-        .unwrap()
-        .default_pose;
     let scenes: Vec<Scene> = s
         .exercises
         .iter()

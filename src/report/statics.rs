@@ -138,6 +138,9 @@ pub fn to_json_value(model: &Model, s: &StaticSimulation) -> serde_json::Value {
     serde_json::to_value(json).expect("results serialise")
 }
 
+/// A muscle's rate at an exercise (muscle index).
+type Rate = dyn Fn(&StaticResult, usize) -> f64;
+
 /// `v` for a 3-decimal table, a rate that rounds to zero printed without a sign (a muscle on its
 /// passive bound has 0 · a negative rate, or a rounding's −1e-17).
 fn unsigned_zero(v: f64) -> f64 {
@@ -269,39 +272,28 @@ pub fn to_tables(model: &Model, s: &StaticSimulation) -> String {
             3,
         );
     }
-    let _ = writeln!(
-        o,
-        "\nWhat limits the force: N of force per N of each muscle's full force (> 0: at full activation, its strength limits the force)"
-    );
-    header(&mut o, "muscle", 10);
-    for (i, m) in model.muscles.iter().enumerate() {
-        row(
-            &mut o,
-            &m.name,
-            10,
-            &mut s
-                .exercises
-                .iter()
-                .map(|e| unsigned_zero(e.posture.largest.per_active[i])),
-            3,
-        );
-    }
-    let _ = writeln!(
-        o,
-        "\nWhat limits the force: N of force per N of each muscle's passive force (< 0: its passive force, as an antagonist, limits the force)"
-    );
-    header(&mut o, "muscle", 10);
-    for (i, m) in model.muscles.iter().enumerate() {
-        row(
-            &mut o,
-            &m.name,
-            10,
-            &mut s
-                .exercises
-                .iter()
-                .map(|e| unsigned_zero(e.posture.largest.per_passive[i])),
-            3,
-        );
+    let rates: [(&str, &Rate); 2] = [
+        (
+            "N of force per N of each muscle's full force (> 0: at full activation, its strength limits the force)",
+            &|e, i| e.posture.largest.per_active[i],
+        ),
+        (
+            "N of force per N of each muscle's passive force (< 0: its passive force, as an antagonist, limits the force)",
+            &|e, i| e.posture.largest.per_passive[i],
+        ),
+    ];
+    for (title, rate) in rates {
+        let _ = writeln!(o, "\nWhat limits the force: {title}");
+        header(&mut o, "muscle", 10);
+        for (i, m) in model.muscles.iter().enumerate() {
+            row(
+                &mut o,
+                &m.name,
+                10,
+                &mut s.exercises.iter().map(|e| unsigned_zero(rate(e, i))),
+                3,
+            );
+        }
     }
     // The first-order force the antagonists' passive forces cost: Σ P_m·∂F*/∂P_m over the
     // muscles whose passive force limits it.
