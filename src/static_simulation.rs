@@ -12,9 +12,8 @@ use crate::simulation::SimulationError;
 pub struct StaticSimulation {
     pub model: String,
     pub exercises: Vec<StaticResult>,
-    /// The scapula's coordinates (those of the joint whose child holds the contact points) and
-    /// their values at rest.
-    pub scapula: Vec<(CoordinateIndex, f64)>,
+    /// Rest: the default pose with the constraints solved, rad.
+    pub rest: Vec<f64>,
 }
 
 impl StaticSimulation {
@@ -30,16 +29,21 @@ impl StaticSimulation {
             let stabilised = &model.protocols[family.protocol].stabilised;
             sim.static_maximum(&family, stabilised)
         })?;
-        let scapula = model
-            .contact_joint_coordinates()
-            .into_iter()
-            .map(|c| (c, sim.solver.default_pose[c]))
-            .collect();
         Ok(StaticSimulation {
             model: model.name.clone(),
             exercises,
-            scapula,
+            rest: sim.solver.default_pose.clone(),
         })
+    }
+
+    /// The scapula's coordinates (those of the joint whose child holds the contact points) and
+    /// their values at rest.
+    pub fn scapula(&self, model: &Model) -> Vec<(CoordinateIndex, f64)> {
+        model
+            .contact_joint_coordinates()
+            .into_iter()
+            .map(|c| (c, self.rest[c]))
+            .collect()
     }
 
     /// Σ |error %|.

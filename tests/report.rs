@@ -328,6 +328,14 @@ fn the_views_draw_recognisable_bones_in_a_browser() {
     for exercise in ["elev_mid", "pro_mid"] {
         let e = s.exercises.iter().find(|e| e.exercise == exercise).unwrap();
         let scene = Scene::of_exercise(&m, e, &rest);
+        // The scapula's landmarks are not coplanar: AC lies 3.6 cm off the plane of AA, TS, AI
+        // (docs/report.md: why its outline is their hull).
+        let at = |name: &str| m.markers[m.marker_index(name).unwrap()].location;
+        let normal = (at("TS") - at("AA"))
+            .cross(&(at("AI") - at("AA")))
+            .normalize();
+        let off = (at("AC") - at("AA")).dot(&normal).abs();
+        assert!((off - 0.036).abs() < 5e-4, "AC is {off} m off the plane");
         // The humerus's segment runs from the GH marker to the elbow's at the posture.
         let mut frames = Frames::new(&m);
         frames.update(&m, &e.coordinates);

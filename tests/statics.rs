@@ -142,52 +142,37 @@ fn what_limits_each_force_is_its_rate_of_change() {
             moments += 1;
         }
         for (i, muscle) in m.muscles.iter().enumerate() {
+            // F*'s one-sided differences with muscle i's full (`active`) and passive bounds
+            // moved by ±step.
+            let sides = |step: f64, active: bool, passive: bool| {
+                let at = |d: f64| {
+                    let mut moved = bounds.clone();
+                    if active {
+                        moved.active[i] += d;
+                    }
+                    if passive {
+                        moved.passive[i] += d;
+                    }
+                    programme::largest(eq, &moved).unwrap().force
+                };
+                ((at(step) - f) / step, (f - at(-step)) / step)
+            };
+            let l = &r.posture.largest;
             // A muscle whose activation changes nothing (a range under programme::span's floor)
             // has its rate split between its two equal bounds; their sum is its rate.
             if bounds.active[i] - bounds.passive[i] <= 1e-9 * bounds.active[i].abs().max(1.0) {
-                let both = r.posture.largest.per_active[i] + r.posture.largest.per_passive[i];
-                let at = |d: f64| {
-                    let mut moved = bounds.clone();
-                    moved.active[i] += d;
-                    moved.passive[i] += d;
-                    programme::largest(eq, &moved).unwrap().force
-                };
-                within(
-                    both,
-                    (at(STEP) - f) / STEP,
-                    (f - at(-STEP)) / STEP,
-                    &muscle.name,
-                );
+                let (up, down) = sides(STEP, true, true);
+                within(l.per_active[i] + l.per_passive[i], up, down, &muscle.name);
                 muscles += 1;
                 continue;
             }
-            let at = |da: f64| {
-                let mut moved = bounds.clone();
-                moved.active[i] += da;
-                programme::largest(eq, &moved).unwrap().force
-            };
-            let rate = r.posture.largest.per_active[i];
-            within(
-                rate,
-                (at(STEP) - f) / STEP,
-                (f - at(-STEP)) / STEP,
-                &muscle.name,
-            );
-            // The passive bound below the full one: moved down only as far as the range allows.
+            let (up, down) = sides(STEP, true, false);
+            within(l.per_active[i], up, down, &muscle.name);
+            // The passive bound below the full one: moved only as far as the range allows.
             let step = STEP.min(0.5 * (bounds.active[i] - bounds.passive[i]));
             if step > 0.0 {
-                let at = |dp: f64| {
-                    let mut moved = bounds.clone();
-                    moved.passive[i] += dp;
-                    programme::largest(eq, &moved).unwrap().force
-                };
-                let rate = r.posture.largest.per_passive[i];
-                within(
-                    rate,
-                    (at(step) - f) / step,
-                    (f - at(-step)) / step,
-                    &muscle.name,
-                );
+                let (up, down) = sides(step, false, true);
+                within(l.per_passive[i], up, down, &muscle.name);
             }
             muscles += 1;
         }

@@ -117,7 +117,10 @@ pub fn shadow(p: &Matrix2x3<f64>, s: &[[f64; 3]; 3], c: Vector2<f64>) -> Option<
 pub fn model_view(model: &Model, scene: &Scene, view: View) -> String {
     let (right, up) = view.axes(&Anatomy::of(model));
     let rows = Matrix2x3::from_rows(&[right.transpose(), up.transpose()]);
-    let project = |p: &Point| Vector2::new(right.dot(&v3(p)), up.dot(&v3(p)));
+    let project = |p: &Point| {
+        let v = Vector3::from(*p);
+        Vector2::new(right.dot(&v), up.dot(&v))
+    };
     // Fit everything drawn, the ellipsoids' whole outlines too.
     let outlines: Vec<Vec<Vector2<f64>>> = scene
         .ellipsoids
@@ -331,8 +334,4 @@ pub fn convex_hull(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
         hull.pop();
     }
     hull
-}
-
-fn v3(p: &Point) -> Vector3<f64> {
-    Vector3::new(p[0], p[1], p[2])
 }

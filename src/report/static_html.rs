@@ -84,7 +84,6 @@ pub fn index(
         t = escape(title)
     );
     o.push_str(section);
-    let mut views = false;
     for s in scenarios {
         let sim = s.simulation;
         let exercises: Vec<&str> = sim.exercises.iter().map(|e| e.exercise()).collect();
@@ -164,29 +163,25 @@ pub fn index(
             PUSH,
             1,
         );
-        // Rest: the default pose with the constraints solved; without one, no views.
-        if let Ok(solver) = crate::kinematics::ConstraintSolver::new(s.model) {
-            let scenes: Vec<Scene> = sim
-                .exercises
-                .iter()
-                .map(|e| Scene::of_static(s.model, e, &solver.default_pose))
-                .collect();
-            let _ = writeln!(
-                o,
-                "<h3>The model at each maximum</h3>\n<p>Paths vermillion where active (a &gt; 0.05), blue where passive, as wide as their activation; the bones at rest in grey.</p>\n<div class=\"views\">"
-            );
-            for scene in &scenes {
-                for view in View::ALL {
-                    o.push_str(&model_view(s.model, scene, view));
-                }
+        let scenes: Vec<Scene> = sim
+            .exercises
+            .iter()
+            .map(|e| Scene::of_static(s.model, e, &sim.rest))
+            .collect();
+        let _ = writeln!(
+            o,
+            "<h3>The model at each maximum</h3>\n<p>Paths vermillion where active (a &gt; 0.05), blue where passive, as wide as their activation; the bones at rest in grey.</p>\n<div class=\"views\">"
+        );
+        for scene in &scenes {
+            for view in View::ALL {
+                o.push_str(&model_view(s.model, scene, view));
             }
-            let _ = writeln!(
-                o,
-                "</div>\n<h3>The model in 3-D</h3>\n{}",
-                viewer::viewer(s.model, &scenes)
-            );
-            views = true;
         }
+        let _ = writeln!(
+            o,
+            "</div>\n<h3>The model in 3-D</h3>\n{}",
+            viewer::viewer(s.model, &scenes)
+        );
         let _ = writeln!(
             o,
             "<h3>Tables</h3>\n<pre>{}</pre>",
@@ -196,7 +191,7 @@ pub fn index(
     if let Some(p) = provenance {
         o.push_str(&p.html_footer());
     }
-    if views {
+    if !scenarios.is_empty() {
         let _ = writeln!(o, "<script>\n{}</script>", viewer::SCRIPT);
     }
     o.push_str("</body>\n</html>\n");

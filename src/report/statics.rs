@@ -95,9 +95,9 @@ pub fn to_json_value(model: &Model, s: &StaticSimulation) -> serde_json::Value {
                 coordinates: by_name(model, e.coordinates().iter().copied().enumerate()),
                 scapula_from_rest_rad: by_name(
                     model,
-                    s.scapula
-                        .iter()
-                        .map(|&(c, rest)| (c, e.coordinates()[c] - rest)),
+                    s.scapula(model)
+                        .into_iter()
+                        .map(|(c, rest)| (c, e.coordinates()[c] - rest)),
                 ),
                 contact_forces: points
                     .iter()
@@ -138,7 +138,7 @@ pub fn to_json_value(model: &Model, s: &StaticSimulation) -> serde_json::Value {
     serde_json::to_value(json).expect("results serialise")
 }
 
-/// A muscle's rate at an exercise (muscle index).
+/// A muscle's value at an exercise (muscle index).
 type Rate = dyn Fn(&StaticResult, usize) -> f64;
 
 /// `v` for a 3-decimal table, a rate that rounds to zero printed without a sign (a muscle on its
@@ -186,20 +186,26 @@ pub fn to_tables(model: &Model, s: &StaticSimulation) -> String {
         );
     }
     let _ = writeln!(o, "TOTAL |% error|: {:.1}", s.total_abs_error_pct());
-    let _ = writeln!(
-        o,
-        "\nActivations (least effort at the maximal force; 1 full, 0 passive)"
+    // A muscle × exercise table of `value` under `title`.
+    let muscle_table = |o: &mut String, title: &str, value: &Rate, decimals: usize| {
+        let _ = writeln!(o, "\n{title}");
+        header(o, "muscle", 10);
+        for (i, m) in model.muscles.iter().enumerate() {
+            row(
+                o,
+                &m.name,
+                10,
+                &mut s.exercises.iter().map(|e| value(e, i)),
+                decimals,
+            );
+        }
+    };
+    muscle_table(
+        &mut o,
+        "Activations (least effort at the maximal force; 1 full, 0 passive)",
+        &|e, i| e.activations[i],
+        2,
     );
-    header(&mut o, "muscle", 10);
-    for (i, m) in model.muscles.iter().enumerate() {
-        row(
-            &mut o,
-            &m.name,
-            10,
-            &mut s.exercises.iter().map(|e| e.activations[i]),
-            2,
-        );
-    }
     let _ = writeln!(
         o,
         "\nContact forces: the thorax's push on each contact point (N)"
@@ -272,29 +278,18 @@ pub fn to_tables(model: &Model, s: &StaticSimulation) -> String {
             3,
         );
     }
-    let rates: [(&str, &Rate); 2] = [
-        (
-            "N of force per N of each muscle's full force (> 0: at full activation, its strength limits the force)",
-            &|e, i| e.posture.largest.per_active[i],
-        ),
-        (
-            "N of force per N of each muscle's passive force (< 0: its passive force, as an antagonist, limits the force)",
-            &|e, i| e.posture.largest.per_passive[i],
-        ),
-    ];
-    for (title, rate) in rates {
-        let _ = writeln!(o, "\nWhat limits the force: {title}");
-        header(&mut o, "muscle", 10);
-        for (i, m) in model.muscles.iter().enumerate() {
-            row(
-                &mut o,
-                &m.name,
-                10,
-                &mut s.exercises.iter().map(|e| unsigned_zero(rate(e, i))),
-                3,
-            );
-        }
-    }
+    muscle_table(
+        &mut o,
+        "What limits the force: N of force per N of each muscle's full force (> 0: at full activation, its strength limits the force)",
+        &|e, i| unsigned_zero(e.posture.largest.per_active[i]),
+        3,
+    );
+    muscle_table(
+        &mut o,
+        "What limits the force: N of force per N of each muscle's passive force (< 0: its passive force, as an antagonist, limits the force)",
+        &|e, i| unsigned_zero(e.posture.largest.per_passive[i]),
+        3,
+    );
     // The first-order force the antagonists' passive forces cost: Σ P_m·∂F*/∂P_m over the
     // muscles whose passive force limits it.
     let cost = |e: &StaticResult| -> f64 {
@@ -303,17 +298,20 @@ pub fn to_tables(model: &Model, s: &StaticSimulation) -> String {
             .map(|i| e.posture.bounds.passive[i] * l.per_passive[i].min(0.0))
             .sum::<f64>()
     };
-    let _ = write!(o, "{:<10}", "Σ P·rate");
-    for e in &s.exercises {
-        let _ = write!(o, " {:>9.1}", unsigned_zero(cost(e)));
-    }
+    row(
+        &mut o,
+        "Σ P·rate",
+        10,
+        &mut s.exercises.iter().map(|e| unsigned_zero(cost(e))),
+        1,
+    );
     let _ = writeln!(
         o,
-        "\n(Σ P·rate: N of force the antagonists' passive forces cost, to first order)"
+        "(Σ P·rate: N of force the antagonists' passive forces cost, to first order)"
     );
     let _ = writeln!(o, "\nThe scapula at the maximum relative to rest (rad)");
     header(&mut o, "coordinate", 22);
-    for &(c, rest) in &s.scapula {
+    for (c, rest) in s.scapula(model) {
         row(
             &mut o,
             &model.coordinates[c].name,
