@@ -397,20 +397,112 @@ fn the_largest_force_is_an_optimal_vertex_at_every_traced_posture() {
     );
 }
 
-/// The pruned scan (`bound.rs`) finds the same best point and bit-identical F* as solving every
-/// traced point, over a sequence of parameter sets that carry the multipliers from one to the
-/// next as the fit does, and solves fewer programmes (1770 of 5233).
+/// Every traced posture's least-effort pattern of the 12 families, with the default model's
+/// parameters and with every Lom and Lst moved by up to ±15 %: the exact solution on the optimal
+/// face (`least_effort.rs`) is found at every posture, holds F = F*, balances every row, and
+/// meets the programme's optimality conditions with its multipliers λ (each free muscle's share
+/// clamp((A − P)·r·λ/2, 0, 1); each open contact's r·λ ≤ 0, and 0 where it pushes), which
+/// certify the minimum of a convex programme. The interior point (Clarabel) minimises over the
+/// force sets within 1e-9 of F*, which hold the face: its effort is no more than the exact one's.
+#[test]
+fn the_least_effort_pattern_meets_its_optimality_conditions() {
+    use model_tool::exercise::statics::{least_effort, programme};
+    let (m, families) = default_families();
+    let mut rng = common::Rng::new(13);
+    let (mut solved, mut worst_kkt, mut worst_row) = (0, 0.0f64, 0.0f64);
+    let (mut worst_share, mut worst_effort) = (0.0f64, f64::NEG_INFINITY);
+    for moved in [false, true] {
+        let mut model = m.clone();
+        if moved {
+            perturb(&mut model, &mut rng, 0.15);
+        }
+        for eq in families.iter().flat_map(|f| f.points.iter().flatten()) {
+            let bounds = programme::Bounds::at(&model, eq).unwrap();
+            let Ok(largest) = programme::largest(eq, &bounds) else {
+                continue;
+            };
+            let exact = least_effort::pattern(eq, &bounds, &largest)
+                .unwrap_or_else(|| panic!("no exact pattern at F* {}", largest.force));
+            let p = &exact.pattern;
+            assert_eq!(p.force, largest.force);
+            let along = |g: &[f64]| -> f64 {
+                eq.free
+                    .iter()
+                    .zip(&exact.multipliers)
+                    .map(|(&q, l)| g[q] * l)
+                    .sum()
+            };
+            let share = |p: &programme::Pattern, i: usize| {
+                (p.muscle_forces[i] - bounds.passive[i]) / programme::span(&bounds, i)
+            };
+            for (i, r) in eq.columns.muscles.iter().enumerate() {
+                let range = programme::range(&bounds, i);
+                let u = (p.muscle_forces[i] - bounds.passive[i]) / range.max(1e-300);
+                let want = match exact.held[i] {
+                    Some(h) => h,
+                    None => (0.5 * range * along(r)).clamp(0.0, 1.0),
+                };
+                if range > 1e-6 {
+                    worst_kkt = worst_kkt.max((u - want).abs());
+                }
+            }
+            for &j in &exact.open {
+                let r = &eq.columns.contacts[j];
+                let scale = exact.multipliers.iter().map(|l| l * l).sum::<f64>().sqrt()
+                    * eq.free.iter().map(|&q| r[q] * r[q]).sum::<f64>().sqrt();
+                let slack = along(r) / scale.max(1e-300);
+                assert!(slack <= 1e-9, "contact {j}: r·λ {slack:e} of its scale");
+                if p.contact_forces[j] > 1e-6 {
+                    worst_kkt = worst_kkt.max(slack.abs());
+                }
+            }
+            assert!(p.contact_forces.iter().all(|&n| n >= 0.0));
+            for &q in &eq.free {
+                let r = eq.residual(q, &p.muscle_forces, &p.contact_forces, p.force);
+                worst_row = worst_row.max(r.abs());
+            }
+            let interior = programme::least_effort_interior(eq, &bounds, largest.force).unwrap();
+            let effort = |p: &programme::Pattern| -> f64 {
+                (0..bounds.passive.len()).map(|i| share(p, i).powi(2)).sum()
+            };
+            worst_effort = worst_effort.max(effort(&interior) - effort(p));
+            for i in 0..bounds.passive.len() {
+                worst_share = worst_share.max((share(p, i) - share(&interior, i)).abs());
+            }
+            solved += 1;
+        }
+    }
+    eprintln!(
+        "{solved} patterns: optimality conditions to {worst_kkt:.1e}, rows to {worst_row:.1e} N·m; \
+         the interior point's shares within {worst_share:.1e}, its effort above by at most {worst_effort:.1e}"
+    );
+    assert!(solved > 1500, "{solved} patterns");
+    assert!(
+        worst_kkt <= 1e-9,
+        "an optimality condition is off by {worst_kkt:e}"
+    );
+    assert!(worst_row <= 1e-9, "a row is off by {worst_row:e} N·m");
+    assert!(
+        worst_effort <= 1e-6,
+        "the interior point's effort is above the exact one's by {worst_effort:e}"
+    );
+}
+
+/// The pruned scan (`bound.rs`) finds the same best point and F* (to 1e-12; measured 5.4e-16, the
+/// simplex started from the kept bases) as solving every traced point from phase 1, over a
+/// sequence of parameter sets that carry the multipliers and bases from one to the next as the
+/// fit does, and solves fewer programmes (1770 of 5233).
 #[test]
 fn the_pruned_scan_equals_the_full_scan() {
     use model_tool::exercise::statics::{bound, programme};
     let (m, families) = default_families();
-    let mut hints: Vec<Vec<Option<Vec<f64>>>> = families
+    let mut hints: Vec<Vec<Option<programme::Largest>>> = families
         .iter()
         .map(|f| vec![None; f.points.len()])
         .collect();
     let mut rng = common::Rng::new(5);
     let mut model = m.clone();
-    let (mut pruned, mut full) = (0, 0);
+    let (mut pruned, mut full, mut worst) = (0, 0, 0.0f64);
     for _ in 0..6 {
         for (f, h) in families.iter().zip(&mut hints) {
             let points: Vec<_> = f.points.iter().map(Option::as_ref).collect();
@@ -426,14 +518,25 @@ fn the_pruned_scan_equals_the_full_scan() {
                     }
                 }
             }
-            let got = scan.best.map(|b| (b.point, b.largest.force));
-            assert_eq!(got, best, "{}", f.target.exercise);
+            // Started from other bases the simplex reaches the optimum through other vertices:
+            // the same value to rounding.
+            let (got, want) = (scan.best.unwrap(), best.unwrap());
+            let differs = (got.largest.force - want.1).abs() / want.1.abs().max(1.0);
+            worst = worst.max(differs);
+            assert!(
+                got.point == want.0 || differs <= 1e-12,
+                "{}: point {} against {}",
+                f.target.exercise,
+                got.point,
+                want.0
+            );
             pruned += scan.solved;
         }
         perturb(&mut model, &mut rng, 0.03);
     }
-    eprintln!("{pruned} programmes solved of {full}");
+    eprintln!("{pruned} programmes solved of {full}; F* within {worst:.1e}");
     assert!(pruned < full / 2, "{pruned} of {full}");
+    assert!(worst <= 1e-12, "F* differs by {worst:e}");
 }
 
 /// `fit --method static` through the binary, a short search: it lowers Σ|error|, writes only

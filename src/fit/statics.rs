@@ -15,7 +15,7 @@
 use crate::exercise::statics::StaticPosture;
 use crate::exercise::statics::bound;
 use crate::exercise::statics::equilibrium::Equilibrium;
-use crate::exercise::statics::programme::{self, Pattern};
+use crate::exercise::statics::programme::{self, Largest, Pattern};
 use crate::exercise::statics::sensitivity::{self, BoundDerivatives};
 use crate::exercise::{ExerciseError, Simulator};
 use crate::format::targets::Target;
@@ -90,7 +90,7 @@ impl Peak {
 /// point's force under new parameters, so a scan solves only the points that can be best
 /// (`bound.rs`).
 #[derive(Clone, Debug)]
-pub struct Hints(Vec<Vec<Option<Vec<f64>>>>);
+pub struct Hints(Vec<Vec<Option<Largest>>>);
 
 impl Hints {
     /// No multipliers yet for any point of `families`.
@@ -122,7 +122,7 @@ pub fn peaks(
 fn peak(
     model: &Model,
     family: &StaticFamily,
-    hints: &mut [Option<Vec<f64>>],
+    hints: &mut [Option<Largest>],
 ) -> Result<Peak, SimulationError> {
     let exercise = &family.target.exercise;
     let failed = |reason: String| {
@@ -149,7 +149,7 @@ fn peak(
         )));
     };
     let eq = &posture.equilibrium;
-    let pattern = programme::least_effort(eq, &posture.bounds, posture.largest.force)
+    let pattern = programme::least_effort(eq, &posture.bounds, &posture.largest)
         .map_err(|e| failed(e.to_string()))?;
     let bounds = sensitivity::bound_derivatives(model, eq);
     let force_derivatives = sensitivity::largest_derivatives(&posture.largest, &bounds);

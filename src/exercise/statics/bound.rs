@@ -83,11 +83,7 @@ pub struct Scan {
 /// where a bound from multipliers (its own in `hints`, else its nearest point's) is below the
 /// best force found. Points are solved in the order of their bounds; each solved point's
 /// multipliers are kept in `hints` for the next scan.
-pub fn scan(
-    model: &Model,
-    points: &[Option<&Equilibrium>],
-    hints: &mut [Option<Vec<f64>>],
-) -> Scan {
+pub fn scan(model: &Model, points: &[Option<&Equilibrium>], hints: &mut [Option<Largest>]) -> Scan {
     let mut errors: Vec<(usize, StaticError)> = Vec::new();
     let mut ranges: Vec<Option<Bounds>> = Vec::with_capacity(points.len());
     for (k, eq) in points.iter().enumerate() {
@@ -101,34 +97,38 @@ pub fn scan(
     }
     let mut best: Option<Best> = None;
     let mut solved = 0;
-    let mut solve = |k: usize, best: &mut Option<Best>, hints: &mut [Option<Vec<f64>>]| {
-        let (Some(eq), Some(bounds)) = (points[k], ranges[k].as_ref()) else {
-            return;
-        };
-        solved += 1;
-        match programme::largest(eq, bounds) {
-            Ok(largest) => {
-                hints[k] = Some(largest.multipliers.clone());
-                let better = best.as_ref().is_none_or(|b| {
-                    largest.force > b.largest.force
-                        || (largest.force == b.largest.force && k < b.point)
-                });
-                if better {
-                    *best = Some(Best {
-                        point: k,
-                        bounds: bounds.clone(),
-                        largest,
+    let mut solve =
+        |k: usize, warm: Option<usize>, best: &mut Option<Best>, hints: &mut [Option<Largest>]| {
+            let (Some(eq), Some(bounds)) = (points[k], ranges[k].as_ref()) else {
+                return;
+            };
+            solved += 1;
+            let basis = warm.and_then(|j| hints[j].as_ref()?.basis.clone());
+            match programme::largest_from(eq, bounds, basis.as_ref()) {
+                Ok(largest) => {
+                    hints[k] = Some(largest.clone());
+                    let better = best.as_ref().is_none_or(|b| {
+                        largest.force > b.largest.force
+                            || (largest.force == b.largest.force && k < b.point)
                     });
+                    if better {
+                        *best = Some(Best {
+                            point: k,
+                            bounds: bounds.clone(),
+                            largest,
+                        });
+                    }
                 }
+                Err(e) => errors.push((k, StaticError::Programme(e))),
             }
-            Err(e) => errors.push((k, StaticError::Programme(e))),
-        }
-    };
+        };
     let mut done = vec![false; points.len()];
     if hints.iter().all(Option::is_none) {
+        let mut previous = None;
         for k in (0..points.len()).step_by(SEED_STRIDE) {
-            solve(k, &mut best, hints);
+            solve(k, previous, &mut best, hints);
             done[k] = true;
+            previous = hints[k].is_some().then_some(k).or(previous);
         }
     }
     // Each remaining point's bound, from its own multipliers or its nearest point's.
@@ -144,7 +144,7 @@ pub fn scan(
         .filter_map(|k| {
             let (eq, bounds) = (points[k]?, ranges[k].as_ref()?);
             let bound = lent[k]
-                .and_then(|j| upper_bound(eq, bounds, hints[j].as_ref()?))
+                .and_then(|j| upper_bound(eq, bounds, &hints[j].as_ref()?.multipliers))
                 .unwrap_or(f64::INFINITY);
             Some((bound, k))
         })
@@ -157,7 +157,7 @@ pub fn scan(
                 break;
             }
         }
-        solve(k, &mut best, hints);
+        solve(k, lent[k], &mut best, hints);
     }
     errors.sort_by_key(|e| e.0);
     Scan {

@@ -8,6 +8,7 @@
 
 pub mod bound;
 pub mod equilibrium;
+pub mod least_effort;
 pub mod programme;
 pub mod sensitivity;
 pub mod simplex;
@@ -19,6 +20,7 @@ use crate::muscle::Unit;
 use crate::numeric::brent;
 use equilibrium::Equilibrium;
 use programme::{Bounds, Largest, Pattern, ProgrammeError};
+use simplex::Basis;
 
 /// How closely (rad along the family) the maximum is refined.
 const REFINE_TOLERANCE: f64 = 1e-7;
@@ -45,8 +47,19 @@ impl StaticPosture {
         q: &[f64],
         equilibrium: Equilibrium,
     ) -> Result<StaticPosture, StaticError> {
+        StaticPosture::solve_from(model, q, equilibrium, None)
+    }
+
+    /// `solve`, the simplex started from `warm` (a neighbouring posture's optimal basis).
+    pub fn solve_from(
+        model: &Model,
+        q: &[f64],
+        equilibrium: Equilibrium,
+        warm: Option<&Basis>,
+    ) -> Result<StaticPosture, StaticError> {
         let bounds = Bounds::at(model, &equilibrium)?;
-        let largest = programme::largest(&equilibrium, &bounds).map_err(StaticError::Programme)?;
+        let largest =
+            programme::largest_from(&equilibrium, &bounds, warm).map_err(StaticError::Programme)?;
         Ok(StaticPosture {
             q: q.to_vec(),
             equilibrium,
@@ -168,7 +181,6 @@ impl Simulator<'_> {
         let exercise = target.exercise.as_str();
         let protocol = family.protocol;
         let posture = self.posture(target, protocol, Some(family.coordinate))?;
-        let at = |q: &[f64]| self.static_posture(protocol, stabilised, q).ok();
         // The scan solves only the points whose bound can beat the best (`bound.rs`): the same
         // best point as solving every one.
         let equilibria: Vec<Option<Equilibrium>> = family
@@ -190,17 +202,22 @@ impl Simulator<'_> {
             &family.trace.points[point].q,
             points[point].expect("a solved point"),
         );
+        // Brent's postures start the simplex from the best traced point's basis.
+        let warm = scanned.largest.basis.clone();
+        let at = |q: &[f64]| {
+            let equilibrium = self.equilibrium_at(protocol, stabilised, q).ok()?;
+            StaticPosture::solve_from(m, q, equilibrium, warm.as_ref()).ok()
+        };
         let refined = self.refine(family, &posture, point, &at);
         let chosen = match refined {
             Some(s) if s.largest.force > scanned.largest.force => s,
             _ => scanned,
         };
-        let pattern =
-            programme::least_effort(&chosen.equilibrium, &chosen.bounds, chosen.largest.force)
-                .map_err(|e| ExerciseError::Static {
-                    exercise: exercise.into(),
-                    reason: e.to_string(),
-                })?;
+        let pattern = programme::least_effort(&chosen.equilibrium, &chosen.bounds, &chosen.largest)
+            .map_err(|e| ExerciseError::Static {
+                exercise: exercise.into(),
+                reason: e.to_string(),
+            })?;
         let activations = m
             .muscles
             .iter()

@@ -3,17 +3,19 @@
 //! - the **largest force**: maximise F over muscle forces F_m ∈ [P_m, A_m], contact forces
 //!   n_c ≥ 0 and F ≥ 0 subject to the equilibrium rows; a linear programme of a few rows,
 //!   solved exactly at a vertex by the simplex of `simplex.rs`.
-//! - the **least effort** among the force sets reaching F* to 1e-9: minimise Σ u_m², u_m =
+//! - the **least effort** among the force sets reaching F*: minimise Σ u_m², u_m =
 //!   (F_m − P_m)/(A_m − P_m) each muscle's share of its force range (its activation where the
 //!   force is linear in activation, a rigid tendon), a strictly convex QP in the shares, so the
-//!   pattern is unique; solved by Clarabel (an interior-point solver for conic programmes;
-//!   pure Rust).
+//!   pattern is unique; solved exactly on the optimal face by `least_effort.rs`, or where that
+//!   finds no optimum, by Clarabel (an interior-point solver for conic programmes; pure Rust)
+//!   over the force sets within FORCE_SHARE of F*.
 //!
-//! Interior-point solutions meet the equalities to the solver's tolerance only, so the least-
-//! effort pattern is polished: the minimum-norm correction of the forces off their bounds that
-//! makes every equilibrium row balance to rounding.
+//! Either pattern is polished: the minimum-norm correction of the forces off their bounds that
+//! makes every equilibrium row balance to rounding (the interior point meets the rows to its
+//! tolerance only; the exact one to F*'s rounding).
 
 use super::equilibrium::Equilibrium;
+use super::least_effort;
 use super::simplex;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -49,8 +51,8 @@ pub struct Bounds {
 }
 
 /// The largest force, with how it moves per newton of each muscle's force bounds (the envelope,
-/// `sensitivity.rs`), from the interior point's dual solution: dual feasible and, where the
-/// optimal vertex is degenerate and the multipliers are not unique, one of them.
+/// `sensitivity.rs`), from the simplex's multipliers at its optimal vertex: where that vertex is
+/// degenerate and the multipliers are not unique, one of them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Largest {
     /// F*, N.
@@ -62,6 +64,9 @@ pub struct Largest {
     /// The equilibrium rows' multipliers y (per free coordinate, N per N·m): F* moves by y_q
     /// per N·m added to row q's right-hand side (`bound.rs` bounds F* with them elsewhere).
     pub multipliers: Vec<f64>,
+    /// The simplex's optimal basis, to start the programme of a neighbouring posture or
+    /// parameter set from.
+    pub basis: Option<simplex::Basis>,
 }
 
 /// One set of forces in equilibrium.
@@ -192,6 +197,17 @@ fn solve(p: &CscMatrix<f64>, q: &[f64], r: &Rows) -> Result<(Vec<f64>, Vec<f64>)
 /// where it is basic), so ∂F*/∂A_m = c_m·u_m and
 /// ∂F*/∂P_m = c_m·(1 − u_m), u_m its share of the range (1 on A_m, 0 on P_m).
 pub fn largest(eq: &Equilibrium, bounds: &Bounds) -> Result<Largest, ProgrammeError> {
+    largest_from(eq, bounds, None)
+}
+
+/// `largest`, the simplex started from `warm` where that basis is a vertex here (the vertex
+/// reached, and so the multipliers where it is degenerate, may differ from a cold start's; F*
+/// does not).
+pub fn largest_from(
+    eq: &Equilibrium,
+    bounds: &Bounds,
+    warm: Option<&simplex::Basis>,
+) -> Result<Largest, ProgrammeError> {
     let c = &eq.columns;
     let (m, k) = (c.muscles.len(), c.contacts.len());
     let row = |g: &Vec<f64>| -> Vec<f64> { eq.free.iter().map(|&q| g[q]).collect() };
@@ -209,14 +225,14 @@ pub fn largest(eq: &Equilibrium, bounds: &Bounds) -> Result<Largest, ProgrammeEr
     lower.extend(std::iter::repeat_n(0.0, k + 1));
     let mut upper = bounds.active.clone();
     upper.extend(std::iter::repeat_n(f64::INFINITY, k + 1));
-    let vertex = simplex::solve(&simplex::Problem {
+    let problem = simplex::Problem {
         columns: &columns,
         b: &b,
         cost: &cost,
         lower: &lower,
         upper: &upper,
-    })
-    .map_err(|o| match o {
+    };
+    let vertex = simplex::solve_from(&problem, warm).map_err(|o| match o {
         simplex::Outcome::Infeasible => ProgrammeError::Infeasible,
         other => ProgrammeError::Solver(format!("{other:?}")),
     })?;
@@ -234,6 +250,7 @@ pub fn largest(eq: &Equilibrium, bounds: &Bounds) -> Result<Largest, ProgrammeEr
         per_active,
         per_passive,
         multipliers: y,
+        basis: vertex.basis,
     })
 }
 
@@ -243,11 +260,35 @@ pub fn span(bounds: &Bounds, i: usize) -> f64 {
     (bounds.active[i] - bounds.passive[i]).max(1e-9 * bounds.active[i].abs().max(1.0))
 }
 
-/// The least-effort forces holding at least F*·(1 − FORCE_SHARE), `largest` = F*, polished so
-/// that every equilibrium row balances to rounding. Where the interior point fails on that
-/// thin set (F* itself is solved to about 1e-10 of itself), the share is widened to
-/// WIDER_SHARES in turn.
+/// The least-effort forces reaching F* (`largest`), polished so that every equilibrium row
+/// balances to rounding: exactly on the programme's optimal face (`least_effort.rs`), or where
+/// that finds no optimum, by the interior point to F*·(1 − FORCE_SHARE).
 pub fn least_effort(
+    eq: &Equilibrium,
+    bounds: &Bounds,
+    largest: &Largest,
+) -> Result<Pattern, ProgrammeError> {
+    let Some(least_effort::Exact { pattern: exact, .. }) =
+        least_effort::pattern(eq, bounds, largest)
+    else {
+        return least_effort_interior(eq, bounds, largest.force);
+    };
+    let (m, k) = (exact.muscle_forces.len(), exact.contact_forces.len());
+    let mut x = exact.muscle_forces;
+    x.extend(&exact.contact_forces);
+    x.push(exact.force);
+    polish(eq, bounds, &mut x);
+    Ok(Pattern {
+        force: x[m + k],
+        muscle_forces: x[..m].to_vec(),
+        contact_forces: x[m..m + k].to_vec(),
+    })
+}
+
+/// The least-effort forces holding at least F*·(1 − FORCE_SHARE) by the interior point, polished.
+/// Where it fails on that thin set (F* itself is solved to about 1e-10 of itself), the share is
+/// widened to WIDER_SHARES in turn.
+pub fn least_effort_interior(
     eq: &Equilibrium,
     bounds: &Bounds,
     largest: f64,

@@ -10,10 +10,10 @@
 //!   multipliers of muscle k's force bounds (`Largest::per_active`, `per_passive`; zero unless
 //!   the bound holds). Where the optimal vertex is degenerate (fewer forces strictly inside
 //!   their ranges than equilibrium rows) the multipliers are not unique and F* has a kink in the
-//!   parameters: its one-sided derivatives differ. The interior point's multipliers are then
-//!   those at the centre of the optimal dual face, a subgradient: the value lies between the
-//!   one-sided derivatives (F* is concave in the bounds).
-//! - **Least-effort pattern.** With the forces on their bounds and F = F*(1 − 1e-9) held, the
+//!   parameters: its one-sided derivatives differ. The simplex's multipliers are then one
+//!   vertex of the optimal dual face, a subgradient: the value lies between the one-sided
+//!   derivatives (F* is concave in the bounds).
+//! - **Least-effort pattern.** With the forces on their bounds and F = F* held, the
 //!   free muscles' shares u_B (F_m = P_m + (A_m − P_m)·u_m), the free contacts' forces and the
 //!   rows' multipliers ν meet 2u_m = (A_m − P_m)·r_mᵀν, j_cᵀν = 0 and the equilibrium rows.
 //!   Differentiating them, the active set held, gives du_B/dp and so dF_m/dp.

@@ -37,6 +37,17 @@ pub enum Outcome {
 pub struct Vertex {
     pub x: Vec<f64>,
     pub y: Vec<f64>,
+    /// The final basis, to start a neighbouring programme from; `None` where an artificial
+    /// column stayed basic (at zero).
+    pub basis: Option<Basis>,
+}
+
+/// A basis of the programme's own columns: the basic column of each row, and which nonbasic
+/// columns sit on their upper bound.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Basis {
+    pub basic: Vec<usize>,
+    pub at_upper: Vec<bool>,
 }
 
 /// The programme, column-wise: `columns[j]` is A's column j (length rows).
@@ -56,7 +67,96 @@ struct State {
     x: Vec<f64>,
 }
 
-/// The optimal vertex of `p`.
+/// The optimal vertex of `p`, started from `warm` where that basis is a vertex of `p` (the
+/// optimal basis of a programme with the same shape and nearby numbers: phase 2 then needs a
+/// few steps, or none), else from phase 1.
+pub fn solve_from(p: &Problem, warm: Option<&Basis>) -> Result<Vertex, Outcome> {
+    if let Some(start) = warm.and_then(|w| warm_state(p, w))
+        && let Ok(v) = phase_2(p, start, &vec![1.0; p.b.len()])
+    {
+        return Ok(v);
+    }
+    solve(p)
+}
+
+/// The state at basis `w` where it is nonsingular and its basic values lie within their bounds
+/// (to FEASIBILITY of the rows' scale).
+fn warm_state(p: &Problem, w: &Basis) -> Option<State> {
+    let (m, n) = (p.b.len(), p.columns.len());
+    if w.basic.len() != m || w.at_upper.len() != n || w.basic.iter().any(|&j| j >= n) {
+        return None;
+    }
+    let mut x: Vec<f64> = (0..n)
+        .map(|j| {
+            if w.at_upper[j] {
+                p.upper[j]
+            } else {
+                p.lower[j]
+            }
+        })
+        .collect();
+    let mut rhs: Vec<f64> = p.b.to_vec();
+    for j in (0..n).filter(|j| !w.basic.contains(j)) {
+        if !x[j].is_finite() {
+            return None;
+        }
+        for (i, r) in rhs.iter_mut().enumerate() {
+            *r -= p.columns[j][i] * x[j];
+        }
+    }
+    let basis = DMatrix::from_fn(m, m, |i, row| p.columns[w.basic[row]][i]);
+    let values = basis.lu().solve(&nalgebra::DVector::from_vec(rhs))?;
+    let scale = p.b.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+    for (row, &j) in w.basic.iter().enumerate() {
+        let v = values[row];
+        let tol = FEASIBILITY * scale.max(v.abs());
+        if !(v >= p.lower[j] - tol && v <= p.upper[j] + tol) {
+            return None;
+        }
+        x[j] = v;
+    }
+    x.extend(std::iter::repeat_n(0.0, m));
+    let mut at_upper = w.at_upper.clone();
+    at_upper.extend(std::iter::repeat_n(false, m));
+    Some(State {
+        basis: w.basic.clone(),
+        at_upper,
+        x,
+    })
+}
+
+/// Phase 2 from a feasible `state`, the artificial columns (`sign` per row) held at zero.
+fn phase_2(p: &Problem, mut state: State, sign: &[f64]) -> Result<Vertex, Outcome> {
+    let (m, n) = (p.b.len(), p.columns.len());
+    let column = |j: usize, i: usize| -> f64 {
+        if j < n {
+            p.columns[j][i]
+        } else if j - n == i {
+            sign[i]
+        } else {
+            0.0
+        }
+    };
+    let mut lower: Vec<f64> = p.lower.to_vec();
+    let mut upper: Vec<f64> = p.upper.to_vec();
+    lower.extend(std::iter::repeat_n(0.0, m));
+    upper.extend(std::iter::repeat_n(0.0, m));
+    let mut cost = p.cost.to_vec();
+    cost.extend(std::iter::repeat_n(0.0, m));
+    let y = iterate(&mut state, &column, &cost, &lower, &upper, p.b)?;
+    let basis = state.basis.iter().all(|&j| j < n).then(|| Basis {
+        basic: state.basis.clone(),
+        at_upper: state.at_upper[..n].to_vec(),
+    });
+    state.x.truncate(n);
+    Ok(Vertex {
+        x: state.x,
+        y,
+        basis,
+    })
+}
+
+/// The optimal vertex of `p`, from phase 1.
 pub fn solve(p: &Problem) -> Result<Vertex, Outcome> {
     let (m, n) = (p.b.len(), p.columns.len());
     // Artificial column i is sign_i·e_i with the row's residual at the lower bounds.
@@ -98,12 +198,7 @@ pub fn solve(p: &Problem) -> Result<Vertex, Outcome> {
     if state.x[n..].iter().sum::<f64>() > FEASIBILITY * scale {
         return Err(Outcome::Infeasible);
     }
-    upper[n..].fill(0.0);
-    let mut cost = p.cost.to_vec();
-    cost.extend(std::iter::repeat_n(0.0, m));
-    let y = iterate(&mut state, &column, &cost, &lower, &upper, p.b)?;
-    state.x.truncate(n);
-    Ok(Vertex { x: state.x, y })
+    phase_2(p, state, &sign)
 }
 
 /// Simplex steps from `state` until optimal for `cost`; the final multipliers.
@@ -274,6 +369,38 @@ mod tests {
     fn an_upper_bound_flips() {
         let v = textbook(1.0);
         assert!((v.x[0] - 1.0).abs() < 1e-14 && (v.x[1] - 1.5).abs() < 1e-14);
+    }
+
+    /// Started from the optimal basis of the unbounded textbook programme, the bounded one
+    /// (x1 ≤ 1) ends at its own optimum: that basis is no vertex there (x1 = 8/5 > 1), so the
+    /// solve falls back to phase 1. Started from its own optimal basis, the solve takes no step
+    /// and returns the same vertex and multipliers.
+    #[test]
+    fn a_warm_start_ends_at_the_same_optimum() {
+        let cols = vec![
+            vec![1.0, 3.0],
+            vec![2.0, 1.0],
+            vec![1.0, 0.0],
+            vec![0.0, 1.0],
+        ];
+        let cost = [-1.0, -1.0, 0.0, 0.0];
+        let problem = |upper: &'static [f64; 4]| Problem {
+            columns: &cols,
+            b: &[4.0, 6.0],
+            cost: &cost,
+            lower: &[0.0; 4],
+            upper,
+        };
+        static FREE: [f64; 4] = [f64::INFINITY; 4];
+        static BOUNDED: [f64; 4] = [1.0, f64::INFINITY, f64::INFINITY, f64::INFINITY];
+        let free = solve(&problem(&FREE)).unwrap();
+        let basis = free.basis.clone().expect("no artificial left basic");
+        let bounded = solve_from(&problem(&BOUNDED), Some(&basis)).unwrap();
+        assert!((bounded.x[0] - 1.0).abs() < 1e-14 && (bounded.x[1] - 1.5).abs() < 1e-14);
+        let again = solve_from(&problem(&FREE), Some(&basis)).unwrap();
+        assert_eq!(again.x, free.x);
+        assert_eq!(again.y, free.y);
+        assert_eq!(again.basis, free.basis);
     }
 
     #[test]
