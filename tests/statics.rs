@@ -686,6 +686,46 @@ fn the_static_tables_of_the_all_12_fit() {
     });
 }
 
+/// The all-12 static fit with a longer search (`--restarts 60`, 60 kicked restarts from the
+/// best point so far): the figures docs/reproduction.md reads for what the search reaches
+/// (Σ|error|, the parameters on a bound, the active fibres outside 0.5–1.5 Lom).
+#[test]
+fn the_static_fit_with_a_longer_search() {
+    let (dir, out) = static_fit(
+        "static_fit_restarts",
+        &["--restarts", "60", "--format", "json"],
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let mut on_bound = Vec::new();
+    for p in json["parameters"].as_array().unwrap() {
+        for (key, name) in [
+            ("optimal_fiber_length_m", "Lom"),
+            ("tendon_slack_length_m", "Lst"),
+        ] {
+            let v = &p[key];
+            let (x, lo, hi) = (
+                v["fitted"].as_f64().unwrap(),
+                v["min"].as_f64().unwrap(),
+                v["max"].as_f64().unwrap(),
+            );
+            if x <= lo || x >= hi {
+                on_bound.push(format!("{name}({}) {x}", p["muscle"].as_str().unwrap()));
+            }
+        }
+    }
+    let fitted = static_json(dir.join("fitted.xml").to_str().unwrap());
+    let figures = format!(
+        "{}\nruns {}, evaluations {}\nparameters on a bound: {}\n",
+        static_figures(&fitted),
+        json["runs"].as_array().unwrap().len(),
+        json["evaluations"],
+        on_bound.join(", ")
+    );
+    common::with_snapshots("", || {
+        insta::assert_snapshot!("fit_static_restarts_figures", figures);
+    });
+}
+
 /// `fit --method static` of the default model on the Garner & Shim targets with `extra`
 /// options, the fitted model written to `fitted.xml` in a fresh directory named `name`.
 fn static_fit(name: &str, extra: &[&str]) -> (std::path::PathBuf, std::process::Output) {
