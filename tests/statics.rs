@@ -355,16 +355,20 @@ fn perturb(model: &mut Model, rng: &mut common::Rng, share: f64) {
     }
 }
 
-/// Every traced posture's largest-force programme of the 12 families, with the default model's
-/// parameters and with every Lom and Lst moved by up to ±15 %: the simplex's F* equals a second
-/// solver's (microlp, an independent simplex) to 1e-10 relative (measured 1.3e-12), and its
-/// multipliers' weak-duality bound (`bound.rs`) equals F* (strong duality) to 1e-10 (1.5e-13).
-#[test]
-fn the_largest_force_is_an_optimal_vertex_at_every_traced_posture() {
-    use model_tool::exercise::statics::{bound, programme};
+/// Calls `f` with every traced posture's programme of the 12 families that has a largest force,
+/// with the default model's parameters and then with every Lom and Lst moved by up to ±15 %
+/// (drawn with `seed`).
+fn each_programme(
+    seed: u64,
+    mut f: impl FnMut(
+        &model_tool::exercise::statics::equilibrium::Equilibrium,
+        &model_tool::exercise::statics::programme::Bounds,
+        &model_tool::exercise::statics::programme::Largest,
+    ),
+) {
+    use model_tool::exercise::statics::programme;
     let (m, families) = default_families();
-    let mut rng = common::Rng::new(11);
-    let (mut solved, mut worst, mut worst_dual) = (0, 0.0f64, 0.0f64);
+    let mut rng = common::Rng::new(seed);
     for moved in [false, true] {
         let mut model = m.clone();
         if moved {
@@ -372,17 +376,29 @@ fn the_largest_force_is_an_optimal_vertex_at_every_traced_posture() {
         }
         for eq in families.iter().flat_map(|f| f.points.iter().flatten()) {
             let bounds = programme::Bounds::at(&model, eq).unwrap();
-            let Ok(largest) = programme::largest(eq, &bounds) else {
-                continue;
-            };
-            let other = common::microlp::largest_force(eq, &bounds).expect("microlp solves it");
-            let scale = largest.force.abs().max(1.0);
-            worst = worst.max((largest.force - other).abs() / scale);
-            let dual = bound::upper_bound(eq, &bounds, &largest.multipliers).unwrap();
-            worst_dual = worst_dual.max((dual - largest.force).abs() / scale);
-            solved += 1;
+            if let Ok(largest) = programme::largest(eq, &bounds) {
+                f(eq, &bounds, &largest);
+            }
         }
     }
+}
+
+/// Every traced posture's largest-force programme of the 12 families, with the default model's
+/// parameters and with every Lom and Lst moved by up to ±15 %: the simplex's F* equals a second
+/// solver's (microlp, an independent simplex) to 1e-10 relative (measured 1.3e-12), and its
+/// multipliers' weak-duality bound (`bound.rs`) equals F* (strong duality) to 1e-10 (1.5e-13).
+#[test]
+fn the_largest_force_is_an_optimal_vertex_at_every_traced_posture() {
+    use model_tool::exercise::statics::bound;
+    let (mut solved, mut worst, mut worst_dual) = (0, 0.0f64, 0.0f64);
+    each_programme(11, |eq, bounds, largest| {
+        let other = common::microlp::largest_force(eq, bounds).expect("microlp solves it");
+        let scale = largest.force.abs().max(1.0);
+        worst = worst.max((largest.force - other).abs() / scale);
+        let dual = bound::upper_bound(eq, bounds, &largest.multipliers).unwrap();
+        worst_dual = worst_dual.max((dual - largest.force).abs() / scale);
+        solved += 1;
+    });
     eprintln!(
         "{solved} programmes: microlp within {worst:.1e}, the dual bound within {worst_dual:.1e}"
     );
@@ -407,71 +423,59 @@ fn the_largest_force_is_an_optimal_vertex_at_every_traced_posture() {
 #[test]
 fn the_least_effort_pattern_meets_its_optimality_conditions() {
     use model_tool::exercise::statics::{least_effort, programme};
-    let (m, families) = default_families();
-    let mut rng = common::Rng::new(13);
     let (mut solved, mut worst_kkt, mut worst_row) = (0, 0.0f64, 0.0f64);
     let (mut worst_share, mut worst_effort) = (0.0f64, f64::NEG_INFINITY);
-    for moved in [false, true] {
-        let mut model = m.clone();
-        if moved {
-            perturb(&mut model, &mut rng, 0.15);
+    each_programme(13, |eq, bounds, largest| {
+        let exact = least_effort::pattern(eq, bounds, largest)
+            .unwrap_or_else(|| panic!("no exact pattern at F* {}", largest.force));
+        let p = &exact.pattern;
+        assert_eq!(p.force, largest.force);
+        let along = |g: &[f64]| -> f64 {
+            eq.free
+                .iter()
+                .zip(&exact.multipliers)
+                .map(|(&q, l)| g[q] * l)
+                .sum()
+        };
+        let share = |p: &programme::Pattern, i: usize| {
+            (p.muscle_forces[i] - bounds.passive[i]) / programme::span(bounds, i)
+        };
+        for (i, r) in eq.columns.muscles.iter().enumerate() {
+            let range = programme::range(bounds, i);
+            let u = (p.muscle_forces[i] - bounds.passive[i]) / range.max(1e-300);
+            let want = match exact.held[i] {
+                Some(h) => h,
+                None => (0.5 * range * along(r)).clamp(0.0, 1.0),
+            };
+            if range > 1e-6 {
+                worst_kkt = worst_kkt.max((u - want).abs());
+            }
         }
-        for eq in families.iter().flat_map(|f| f.points.iter().flatten()) {
-            let bounds = programme::Bounds::at(&model, eq).unwrap();
-            let Ok(largest) = programme::largest(eq, &bounds) else {
-                continue;
-            };
-            let exact = least_effort::pattern(eq, &bounds, &largest)
-                .unwrap_or_else(|| panic!("no exact pattern at F* {}", largest.force));
-            let p = &exact.pattern;
-            assert_eq!(p.force, largest.force);
-            let along = |g: &[f64]| -> f64 {
-                eq.free
-                    .iter()
-                    .zip(&exact.multipliers)
-                    .map(|(&q, l)| g[q] * l)
-                    .sum()
-            };
-            let share = |p: &programme::Pattern, i: usize| {
-                (p.muscle_forces[i] - bounds.passive[i]) / programme::span(&bounds, i)
-            };
-            for (i, r) in eq.columns.muscles.iter().enumerate() {
-                let range = programme::range(&bounds, i);
-                let u = (p.muscle_forces[i] - bounds.passive[i]) / range.max(1e-300);
-                let want = match exact.held[i] {
-                    Some(h) => h,
-                    None => (0.5 * range * along(r)).clamp(0.0, 1.0),
-                };
-                if range > 1e-6 {
-                    worst_kkt = worst_kkt.max((u - want).abs());
-                }
+        for &j in &exact.open {
+            let r = &eq.columns.contacts[j];
+            let scale = exact.multipliers.iter().map(|l| l * l).sum::<f64>().sqrt()
+                * eq.free.iter().map(|&q| r[q] * r[q]).sum::<f64>().sqrt();
+            let slack = along(r) / scale.max(1e-300);
+            assert!(slack <= 1e-9, "contact {j}: r·λ {slack:e} of its scale");
+            if p.contact_forces[j] > 1e-6 {
+                worst_kkt = worst_kkt.max(slack.abs());
             }
-            for &j in &exact.open {
-                let r = &eq.columns.contacts[j];
-                let scale = exact.multipliers.iter().map(|l| l * l).sum::<f64>().sqrt()
-                    * eq.free.iter().map(|&q| r[q] * r[q]).sum::<f64>().sqrt();
-                let slack = along(r) / scale.max(1e-300);
-                assert!(slack <= 1e-9, "contact {j}: r·λ {slack:e} of its scale");
-                if p.contact_forces[j] > 1e-6 {
-                    worst_kkt = worst_kkt.max(slack.abs());
-                }
-            }
-            assert!(p.contact_forces.iter().all(|&n| n >= 0.0));
-            for &q in &eq.free {
-                let r = eq.residual(q, &p.muscle_forces, &p.contact_forces, p.force);
-                worst_row = worst_row.max(r.abs());
-            }
-            let interior = programme::least_effort_interior(eq, &bounds, largest.force).unwrap();
-            let effort = |p: &programme::Pattern| -> f64 {
-                (0..bounds.passive.len()).map(|i| share(p, i).powi(2)).sum()
-            };
-            worst_effort = worst_effort.max(effort(&interior) - effort(p));
-            for i in 0..bounds.passive.len() {
-                worst_share = worst_share.max((share(p, i) - share(&interior, i)).abs());
-            }
-            solved += 1;
         }
-    }
+        assert!(p.contact_forces.iter().all(|&n| n >= 0.0));
+        for &q in &eq.free {
+            let r = eq.residual(q, &p.muscle_forces, &p.contact_forces, p.force);
+            worst_row = worst_row.max(r.abs());
+        }
+        let interior = programme::least_effort_interior(eq, bounds, largest.force).unwrap();
+        let effort = |p: &programme::Pattern| -> f64 {
+            (0..bounds.passive.len()).map(|i| share(p, i).powi(2)).sum()
+        };
+        worst_effort = worst_effort.max(effort(&interior) - effort(p));
+        for i in 0..bounds.passive.len() {
+            worst_share = worst_share.max((share(p, i) - share(&interior, i)).abs());
+        }
+        solved += 1;
+    });
     eprintln!(
         "{solved} patterns: optimality conditions to {worst_kkt:.1e}, rows to {worst_row:.1e} N·m; \
          the interior point's shares within {worst_share:.1e}, its effort above by at most {worst_effort:.1e}"

@@ -72,7 +72,13 @@ struct State {
 /// few steps, or none), else from phase 1.
 pub fn solve_from(p: &Problem, warm: Option<&Basis>) -> Result<Vertex, Outcome> {
     if let Some(start) = warm.and_then(|w| warm_state(p, w))
-        && let Ok(v) = phase_2(p, start, &vec![1.0; p.b.len()])
+        && let Ok(v) = phase_2(
+            &Extended {
+                p,
+                sign: vec![1.0; p.b.len()],
+            },
+            start,
+        )
     {
         return Ok(v);
     }
@@ -125,25 +131,49 @@ fn warm_state(p: &Problem, w: &Basis) -> Option<State> {
     })
 }
 
-/// Phase 2 from a feasible `state`, the artificial columns (`sign` per row) held at zero.
-fn phase_2(p: &Problem, mut state: State, sign: &[f64]) -> Result<Vertex, Outcome> {
-    let (m, n) = (p.b.len(), p.columns.len());
-    let column = |j: usize, i: usize| -> f64 {
+/// The programme with one artificial column per row, sign_i·e_i.
+struct Extended<'a> {
+    p: &'a Problem<'a>,
+    sign: Vec<f64>,
+}
+
+impl Extended<'_> {
+    fn column(&self, j: usize, i: usize) -> f64 {
+        let n = self.p.columns.len();
         if j < n {
-            p.columns[j][i]
+            self.p.columns[j][i]
         } else if j - n == i {
-            sign[i]
+            self.sign[i]
         } else {
             0.0
         }
-    };
-    let mut lower: Vec<f64> = p.lower.to_vec();
-    let mut upper: Vec<f64> = p.upper.to_vec();
-    lower.extend(std::iter::repeat_n(0.0, m));
-    upper.extend(std::iter::repeat_n(0.0, m));
-    let mut cost = p.cost.to_vec();
+    }
+
+    /// Every column's bounds, the artificials' in [0, `artificial_upper`].
+    fn bounds(&self, artificial_upper: f64) -> (Vec<f64>, Vec<f64>) {
+        let m = self.sign.len();
+        let mut lower: Vec<f64> = self.p.lower.to_vec();
+        let mut upper: Vec<f64> = self.p.upper.to_vec();
+        lower.extend(std::iter::repeat_n(0.0, m));
+        upper.extend(std::iter::repeat_n(artificial_upper, m));
+        (lower, upper)
+    }
+}
+
+/// Phase 2 from a feasible `state`, the artificial columns held at zero.
+fn phase_2(e: &Extended, mut state: State) -> Result<Vertex, Outcome> {
+    let (m, n) = (e.p.b.len(), e.p.columns.len());
+    let (lower, upper) = e.bounds(0.0);
+    let mut cost = e.p.cost.to_vec();
     cost.extend(std::iter::repeat_n(0.0, m));
-    let y = iterate(&mut state, &column, &cost, &lower, &upper, p.b)?;
+    let y = iterate(
+        &mut state,
+        &|j, i| e.column(j, i),
+        &cost,
+        &lower,
+        &upper,
+        e.p.b,
+    )?;
     let basis = state.basis.iter().all(|&j| j < n).then(|| Basis {
         basic: state.basis.clone(),
         at_upper: state.at_upper[..n].to_vec(),
@@ -167,19 +197,8 @@ pub fn solve(p: &Problem) -> Result<Vertex, Outcome> {
         .iter()
         .map(|r| if *r < 0.0 { -1.0 } else { 1.0 })
         .collect();
-    let column = |j: usize, i: usize| -> f64 {
-        if j < n {
-            p.columns[j][i]
-        } else if j - n == i {
-            sign[i]
-        } else {
-            0.0
-        }
-    };
-    let mut lower: Vec<f64> = p.lower.to_vec();
-    let mut upper: Vec<f64> = p.upper.to_vec();
-    lower.extend(std::iter::repeat_n(0.0, m));
-    upper.extend(std::iter::repeat_n(f64::INFINITY, m));
+    let e = Extended { p, sign };
+    let (lower, upper) = e.bounds(f64::INFINITY);
     let mut x = lower.clone();
     for i in 0..m {
         x[n + i] = residual[i].abs();
@@ -194,11 +213,18 @@ pub fn solve(p: &Problem) -> Result<Vertex, Outcome> {
             .chain(&residual)
             .fold(1.0f64, |s, v| s.max(v.abs()));
     let phase1: Vec<f64> = (0..n + m).map(|j| if j < n { 0.0 } else { 1.0 }).collect();
-    iterate(&mut state, &column, &phase1, &lower, &upper, p.b)?;
+    iterate(
+        &mut state,
+        &|j, i| e.column(j, i),
+        &phase1,
+        &lower,
+        &upper,
+        p.b,
+    )?;
     if state.x[n..].iter().sum::<f64>() > FEASIBILITY * scale {
         return Err(Outcome::Infeasible);
     }
-    phase_2(p, state, &sign)
+    phase_2(&e, state)
 }
 
 /// Simplex steps from `state` until optimal for `cost`; the final multipliers.
