@@ -27,6 +27,18 @@ const SEED_STRIDE: usize = 6;
 /// The bound on F* at `eq` with force ranges `bounds` from multipliers `y` (one per free row);
 /// `None` where `y` is not dual feasible at `eq`.
 pub fn upper_bound(eq: &Equilibrium, bounds: &Bounds, y: &[f64]) -> Option<f64> {
+    bound_with(eq, y, |i, cost| {
+        Some((cost * bounds.passive[i]).max(cost * bounds.active[i]))
+    })
+}
+
+/// The bound from `y` where `term(i, cost)` gives muscle i's largest cost·F_i over its range;
+/// `None` where `y` is not dual feasible or a term is `None`.
+fn bound_with(
+    eq: &Equilibrium,
+    y: &[f64],
+    mut term: impl FnMut(usize, f64) -> Option<f64>,
+) -> Option<f64> {
     let c = &eq.columns;
     let along =
         |column: &[f64]| -> f64 { eq.free.iter().zip(y).map(|(&q, y)| y * column[q]).sum() };
@@ -41,10 +53,26 @@ pub fn upper_bound(eq: &Equilibrium, bounds: &Bounds, y: &[f64]) -> Option<f64> 
     }
     let mut bound = -scale * along(&c.gravity);
     for (i, r) in c.muscles.iter().enumerate() {
-        let cost = -scale * along(r);
-        bound += (cost * bounds.passive[i]).max(cost * bounds.active[i]);
+        bound += term(i, -scale * along(r))?;
     }
     Some(bound)
+}
+
+/// The bound from `y` at `eq` under `model`'s parameters, solving only the end of each
+/// muscle's range that the bound takes (the full force where its cost is positive, the passive
+/// where negative): half the fibre–tendon equilibria of `Bounds::at`, or fewer. The full force
+/// is taken as solved, not floored at the passive as `Bounds::at` does (they differ by
+/// rounding, well inside PRUNE_MARGIN). `None` where `y` is not dual feasible or an
+/// equilibrium fails.
+fn lazy_bound(model: &Model, eq: &Equilibrium, y: &[f64]) -> Option<f64> {
+    bound_with(eq, y, |i, cost| {
+        if cost == 0.0 {
+            return Some(0.0);
+        }
+        let activation = if cost > 0.0 { 1.0 } else { 0.0 };
+        let force = Bounds::force_at(model, eq, i, activation).ok()?;
+        force.is_finite().then_some(cost * force)
+    })
 }
 
 /// A family's best point: its index, force ranges and largest force.
@@ -85,21 +113,23 @@ pub struct Scan {
 /// multipliers are kept in `hints` for the next scan.
 pub fn scan(model: &Model, points: &[Option<&Equilibrium>], hints: &mut [Option<Largest>]) -> Scan {
     let mut errors: Vec<(usize, StaticError)> = Vec::new();
-    let mut ranges: Vec<Option<Bounds>> = Vec::with_capacity(points.len());
-    for (k, eq) in points.iter().enumerate() {
-        ranges.push(eq.and_then(|eq| match Bounds::at(model, eq) {
-            Ok(b) => Some(b),
-            Err(e) => {
-                errors.push((k, e));
-                None
-            }
-        }));
-    }
+    // Each point's force ranges, solved with its programme (`None` until then).
+    let mut ranges: Vec<Option<Option<Bounds>>> = vec![None; points.len()];
     let mut best: Option<Best> = None;
     let mut solved = 0;
     let mut solve =
         |k: usize, warm: Option<usize>, best: &mut Option<Best>, hints: &mut [Option<Largest>]| {
-            let (Some(eq), Some(bounds)) = (points[k], ranges[k].as_ref()) else {
+            let Some(eq) = points[k] else {
+                return;
+            };
+            let range = ranges[k].get_or_insert_with(|| match Bounds::at(model, eq) {
+                Ok(b) => Some(b),
+                Err(e) => {
+                    errors.push((k, e));
+                    None
+                }
+            });
+            let Some(bounds) = range.as_ref() else {
                 return;
             };
             solved += 1;
@@ -142,9 +172,9 @@ pub fn scan(model: &Model, points: &[Option<&Equilibrium>], hints: &mut [Option<
     let mut order: Vec<(f64, usize)> = (0..points.len())
         .filter(|&k| !done[k])
         .filter_map(|k| {
-            let (eq, bounds) = (points[k]?, ranges[k].as_ref()?);
+            let eq = points[k]?;
             let bound = lent[k]
-                .and_then(|j| upper_bound(eq, bounds, &hints[j].as_ref()?.multipliers))
+                .and_then(|j| lazy_bound(model, eq, &hints[j].as_ref()?.multipliers))
                 .unwrap_or(f64::INFINITY);
             Some((bound, k))
         })

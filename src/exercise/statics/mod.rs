@@ -70,6 +70,24 @@ impl StaticPosture {
 }
 
 impl Bounds {
+    /// Muscle `i`'s equilibrium force at activation `a` and the length of `equilibrium`, with
+    /// `model`'s parameters.
+    pub fn force_at(
+        model: &Model,
+        equilibrium: &Equilibrium,
+        i: usize,
+        a: f64,
+    ) -> Result<f64, StaticError> {
+        let muscle = &model.muscles[i];
+        Unit::of(muscle)
+            .equilibrium(equilibrium.lengths[i], a)
+            .map(|s| s.force)
+            .map_err(|source| StaticError::Equilibrium {
+                muscle: muscle.name.clone(),
+                source,
+            })
+    }
+
     /// Each muscle's passive and full force at the lengths of `equilibrium` with `model`'s
     /// parameters.
     pub fn at(model: &Model, equilibrium: &Equilibrium) -> Result<Bounds, StaticError> {
@@ -77,16 +95,8 @@ impl Bounds {
             passive: Vec::with_capacity(model.muscles.len()),
             active: Vec::with_capacity(model.muscles.len()),
         };
-        for (muscle, &length) in model.muscles.iter().zip(&equilibrium.lengths) {
-            let unit = Unit::of(muscle);
-            let at = |a: f64| {
-                unit.equilibrium(length, a)
-                    .map(|s| s.force)
-                    .map_err(|source| StaticError::Equilibrium {
-                        muscle: muscle.name.clone(),
-                        source,
-                    })
-            };
+        for (i, muscle) in model.muscles.iter().enumerate() {
+            let at = |a: f64| Bounds::force_at(model, equilibrium, i, a);
             // The force rises with activation; rounding may not.
             let (passive, active) = (at(0.0)?, at(1.0)?);
             if !(passive.is_finite() && active.is_finite()) {

@@ -67,22 +67,127 @@ struct State {
     x: Vec<f64>,
 }
 
-/// The optimal vertex of `p`, started from `warm` where that basis is a vertex of `p` (the
-/// optimal basis of a programme with the same shape and nearby numbers: phase 2 then needs a
-/// few steps, or none), else from phase 1.
+/// The optimal vertex of `p`, started from `warm` (the optimal basis of a programme with the
+/// same shape and nearby numbers: phase 2 then needs a few steps, or none) where that basis is a
+/// vertex of `p` or dual simplex steps make it one, else from phase 1.
 pub fn solve_from(p: &Problem, warm: Option<&Basis>) -> Result<Vertex, Outcome> {
-    if let Some(start) = warm.and_then(|w| warm_state(p, w))
-        && let Ok(v) = phase_2(
-            &Extended {
-                p,
-                sign: vec![1.0; p.b.len()],
-            },
-            start,
-        )
+    let start = warm.and_then(|w| warm_state(p, w).or_else(|| dual_restart(p, w)));
+    let extended = Extended {
+        p,
+        sign: vec![1.0; p.b.len()],
+    };
+    if let Some(start) = start
+        && let Ok(v) = phase_2(&extended, start)
     {
         return Ok(v);
     }
     solve(p)
+}
+
+/// Dual simplex steps from basis `w` (its nonbasic columns each put on the bound its reduced
+/// cost asks for) to a basis whose values lie within their bounds; `None` where `w` is singular
+/// or not dual feasible, or the steps find no such basis (then phase 1 decides). With the same
+/// columns and costs and new bounds, the previous optimal basis stays dual feasible: this
+/// restores the basic values' bounds in a few steps where phase 1 would start over.
+fn dual_restart(p: &Problem, w: &Basis) -> Option<State> {
+    let (m, n) = (p.b.len(), p.columns.len());
+    if w.basic.len() != m || w.basic.iter().any(|&j| j >= n) {
+        return None;
+    }
+    let mut basis = w.basic.clone();
+    let mut at_upper = vec![false; n];
+    let scale = p.b.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+    let cost_scale = p.cost.iter().fold(0.0f64, |s, c| s.max(c.abs())).max(1.0);
+    for step in 0..MAX_STEPS.min(50 * (m + n)) {
+        let inverse = DMatrix::from_fn(m, m, |i, row| p.columns[basis[row]][i]).try_inverse()?;
+        let basic = |j: usize| basis.contains(&j);
+        let y: Vec<f64> = (0..m)
+            .map(|i| {
+                (0..m)
+                    .map(|row| p.cost[basis[row]] * inverse[(row, i)])
+                    .sum()
+            })
+            .collect();
+        let reduced = |j: usize| p.cost[j] - (0..m).map(|i| y[i] * p.columns[j][i]).sum::<f64>();
+        // Each nonbasic column on the bound its reduced cost asks for; an infinite one breaks
+        // dual feasibility.
+        let mut x = vec![0.0; n];
+        // (A column that just left keeps the bound it left to unless its cost clearly disagrees.)
+        let tolerance = OPTIMALITY * cost_scale;
+        for j in (0..n).filter(|&j| !basic(j)) {
+            let d = reduced(j);
+            if d < -tolerance || (step == 0 && d < 0.0) {
+                at_upper[j] = p.upper[j] > p.lower[j];
+            } else if d > tolerance || step == 0 {
+                at_upper[j] = false;
+            }
+            if at_upper[j] && !p.upper[j].is_finite() || d < -tolerance && !p.upper[j].is_finite() {
+                return None;
+            }
+            x[j] = if at_upper[j] { p.upper[j] } else { p.lower[j] };
+        }
+        let mut rhs: Vec<f64> = p.b.to_vec();
+        for j in (0..n).filter(|&j| !basic(j) && x[j] != 0.0) {
+            for (i, r) in rhs.iter_mut().enumerate() {
+                *r -= p.columns[j][i] * x[j];
+            }
+        }
+        let values: Vec<f64> = (0..m)
+            .map(|row| (0..m).map(|i| inverse[(row, i)] * rhs[i]).sum())
+            .collect();
+        // The leaving row: the basic value furthest outside its bounds.
+        let mut leaving: Option<(usize, f64)> = None;
+        for (row, &j) in basis.iter().enumerate() {
+            let tol = FEASIBILITY * scale.max(values[row].abs());
+            let off = if values[row] < p.lower[j] - tol {
+                values[row] - p.lower[j]
+            } else if values[row] > p.upper[j] + tol {
+                values[row] - p.upper[j]
+            } else {
+                continue;
+            };
+            if leaving.is_none_or(|(_, o)| off.abs() > o.abs()) {
+                leaving = Some((row, off));
+            }
+        }
+        let Some((r, off)) = leaving else {
+            for (row, &j) in basis.iter().enumerate() {
+                x[j] = values[row];
+                at_upper[j] = false;
+            }
+            x.extend(std::iter::repeat_n(0.0, m));
+            at_upper.extend(std::iter::repeat_n(false, m));
+            return Some(State { basis, at_upper, x });
+        };
+        // The entering column: among those that move the leaving value towards its bound in
+        // their free direction, the least |d_j / α_j| (the dual ratio test; lowest index on ties).
+        let below = off < 0.0;
+        let mut entering: Option<(usize, f64)> = None;
+        for j in (0..n).filter(|&j| !basic(j) && p.upper[j] > p.lower[j]) {
+            let alpha: f64 = (0..m).map(|i| inverse[(r, i)] * p.columns[j][i]).sum();
+            if alpha.abs() <= PIVOT {
+                continue;
+            }
+            // x_r moves by −α·Δx_j; Δx_j ≥ 0 from the lower bound, ≤ 0 from the upper.
+            let rises = if at_upper[j] {
+                alpha > 0.0
+            } else {
+                alpha < 0.0
+            };
+            if rises != below {
+                continue;
+            }
+            let ratio = (reduced(j) / alpha).abs();
+            if entering.is_none_or(|(_, best)| ratio < best) {
+                entering = Some((j, ratio));
+            }
+        }
+        let (q, _) = entering?;
+        let left = basis[r];
+        basis[r] = q;
+        at_upper[left] = !below;
+    }
+    None
 }
 
 /// The state at basis `w` where it is nonsingular and its basic values lie within their bounds
@@ -398,9 +503,9 @@ mod tests {
     }
 
     /// Started from the optimal basis of the unbounded textbook programme, the bounded one
-    /// (x1 ≤ 1) ends at its own optimum: that basis is no vertex there (x1 = 8/5 > 1), so the
-    /// solve falls back to phase 1. Started from its own optimal basis, the solve takes no step
-    /// and returns the same vertex and multipliers.
+    /// (x1 ≤ 1) ends at its own optimum: that basis is no vertex there (x1 = 8/5 > 1), and the
+    /// dual simplex steps from it reach one (x1 on its bound). Started from its own optimal
+    /// basis, the solve takes no step and returns the same vertex and multipliers.
     #[test]
     fn a_warm_start_ends_at_the_same_optimum() {
         let cols = vec![
@@ -421,6 +526,8 @@ mod tests {
         static BOUNDED: [f64; 4] = [1.0, f64::INFINITY, f64::INFINITY, f64::INFINITY];
         let free = solve(&problem(&FREE)).unwrap();
         let basis = free.basis.clone().expect("no artificial left basic");
+        let restart = dual_restart(&problem(&BOUNDED), &basis).expect("a dual restart");
+        assert!((restart.x[0] - 1.0).abs() < 1e-14 && (restart.x[1] - 1.5).abs() < 1e-14);
         let bounded = solve_from(&problem(&BOUNDED), Some(&basis)).unwrap();
         assert!((bounded.x[0] - 1.0).abs() < 1e-14 && (bounded.x[1] - 1.5).abs() < 1e-14);
         let again = solve_from(&problem(&FREE), Some(&basis)).unwrap();
