@@ -117,16 +117,7 @@ fn browser_renders(dir: &std::path::Path) {
 fn the_figures_draw_the_simulations_values() {
     let m = common::model_file("models/shoulder_girdle.xml");
     let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
-    let (files, data) = report(
-        &[Scenario {
-            name: "initial",
-            model: &m,
-            simulation: &s,
-        }],
-        None,
-        "",
-    )
-    .unwrap();
+    let (files, data) = initial_report(&m, &s);
     assert_eq!(files[0].0, "index.html");
     // The forces figure: every exercise, measured and simulated, in the targets' order.
     let names: Vec<&str> = s.exercises.iter().map(|e| e.exercise.as_str()).collect();
@@ -264,6 +255,23 @@ fn a_view_draws_only_the_obstacles_its_paths_touch() {
 }
 
 /// The default model, its simulation of the Garner & Shim targets, and its rest pose.
+/// The report of the one scenario "initial": `m` and its simulation `s`.
+fn initial_report(
+    m: &model_tool::model::Model,
+    s: &Simulation,
+) -> (Vec<(String, String)>, model_tool::report::html::FigureData) {
+    report(
+        &[Scenario {
+            name: "initial",
+            model: m,
+            simulation: s,
+        }],
+        None,
+        "",
+    )
+    .unwrap()
+}
+
 fn default_simulation() -> (model_tool::model::Model, Simulation, Vec<f64>) {
     let m = common::model_file("models/shoulder_girdle.xml");
     let s = Simulation::run(&m, &common::garner_shim_targets(&m), false).unwrap();
@@ -418,16 +426,7 @@ fn the_3d_view_draws_turns_zooms_and_switches_in_a_browser() {
     let statics =
         model_tool::static_simulation::StaticSimulation::run(&m, &targets, false).unwrap();
     let dir = common::test_dir("viewer");
-    let (files, _) = report(
-        &[Scenario {
-            name: "initial",
-            model: &m,
-            simulation: &s,
-        }],
-        None,
-        "",
-    )
-    .unwrap();
+    let (files, _) = initial_report(&m, &s);
     for (name, text) in &files {
         std::fs::write(dir.join(name), text).unwrap();
     }

@@ -176,6 +176,8 @@ fn solve_set(
 ) -> Option<(Vec<f64>, Vec<f64>, DVector<f64>)> {
     let (e, m) = shares.shape();
     let held = DMatrix::from_fn(e, set.len(), |i, col| contacts[set[col]][i]);
+    // The pushing contacts' columns do not change over the steps: factored once.
+    let held_svd = (!set.is_empty()).then(|| held.clone().svd(true, true));
     let at = |lambda: &DVector<f64>| -> (DVector<f64>, DVector<f64>) {
         let s = shares.tr_mul(lambda);
         let u = s.map(|v| (0.5 * v).clamp(0.0, 1.0));
@@ -188,10 +190,9 @@ fn solve_set(
         let gradient = rhs - shares * &u;
         let free: Vec<bool> = s.iter().map(|&v| v > 0.0 && v < 2.0).collect();
         // The pushing contacts' forces: the gradient's part along their columns.
-        let pushing = if set.is_empty() {
-            DVector::zeros(0)
-        } else {
-            held.clone().svd(true, true).solve(&gradient, 1e-14).ok()?
+        let pushing = match &held_svd {
+            None => DVector::zeros(0),
+            Some(svd) => svd.solve(&gradient, 1e-14).ok()?,
         };
         let residual = &gradient - &held * &pushing;
         if residual.amax() <= RESIDUAL * scale && previous_free.as_ref() == Some(&free) {

@@ -41,16 +41,8 @@ pub struct StaticPosture {
 
 impl StaticPosture {
     /// The programme at posture `q` with `equilibrium` there: the muscles' force ranges at its
-    /// lengths with `model`'s parameters, and the largest force.
-    pub fn solve(
-        model: &Model,
-        q: &[f64],
-        equilibrium: Equilibrium,
-    ) -> Result<StaticPosture, StaticError> {
-        StaticPosture::solve_from(model, q, equilibrium, None)
-    }
-
-    /// `solve`, the simplex started from `warm` (a neighbouring posture's optimal basis).
+    /// lengths with `model`'s parameters, and the largest force, the simplex started from `warm`
+    /// (a neighbouring posture's optimal basis) where given.
     pub fn solve_from(
         model: &Model,
         q: &[f64],
@@ -161,8 +153,20 @@ impl Simulator<'_> {
         stabilised: &[JointIndex],
         q: &[f64],
     ) -> Result<StaticPosture, StaticError> {
+        self.static_posture_from(protocol, stabilised, q, None)
+    }
+
+    /// `static_posture`, the simplex started from `warm` (a neighbouring posture's optimal
+    /// basis).
+    pub fn static_posture_from(
+        &self,
+        protocol: usize,
+        stabilised: &[JointIndex],
+        q: &[f64],
+        warm: Option<&Basis>,
+    ) -> Result<StaticPosture, StaticError> {
         let equilibrium = self.equilibrium_at(protocol, stabilised, q)?;
-        StaticPosture::solve(self.model, q, equilibrium)
+        StaticPosture::solve_from(self.model, q, equilibrium, warm)
     }
 
     /// The equilibrium at posture `q` of `protocol` with the joints `stabilised` held: it
@@ -215,8 +219,8 @@ impl Simulator<'_> {
         // Brent's postures start the simplex from the best traced point's basis.
         let warm = scanned.largest.basis.clone();
         let at = |q: &[f64]| {
-            let equilibrium = self.equilibrium_at(protocol, stabilised, q).ok()?;
-            StaticPosture::solve_from(m, q, equilibrium, warm.as_ref()).ok()
+            self.static_posture_from(protocol, stabilised, q, warm.as_ref())
+                .ok()
         };
         let refined = self.refine(family, &posture, point, &at);
         let chosen = match refined {

@@ -116,22 +116,17 @@ fn dual_restart(p: &Problem, w: &Basis) -> Option<State> {
         let tolerance = OPTIMALITY * cost_scale;
         for j in (0..n).filter(|&j| !basic(j)) {
             let d = reduced(j);
+            if d < -tolerance && !p.upper[j].is_finite() {
+                return None;
+            }
             if d < -tolerance || (step == 0 && d < 0.0) {
-                at_upper[j] = p.upper[j] > p.lower[j];
+                at_upper[j] = p.upper[j].is_finite() && p.upper[j] > p.lower[j];
             } else if d > tolerance || step == 0 {
                 at_upper[j] = false;
             }
-            if at_upper[j] && !p.upper[j].is_finite() || d < -tolerance && !p.upper[j].is_finite() {
-                return None;
-            }
             x[j] = if at_upper[j] { p.upper[j] } else { p.lower[j] };
         }
-        let mut rhs: Vec<f64> = p.b.to_vec();
-        for j in (0..n).filter(|&j| !basic(j) && x[j] != 0.0) {
-            for (i, r) in rhs.iter_mut().enumerate() {
-                *r -= p.columns[j][i] * x[j];
-            }
-        }
+        let rhs = basic_rhs(p, &basis, &x);
         let values: Vec<f64> = (0..m)
             .map(|row| (0..m).map(|i| inverse[(row, i)] * rhs[i]).sum())
             .collect();
@@ -206,15 +201,10 @@ fn warm_state(p: &Problem, w: &Basis) -> Option<State> {
             }
         })
         .collect();
-    let mut rhs: Vec<f64> = p.b.to_vec();
-    for j in (0..n).filter(|j| !w.basic.contains(j)) {
-        if !x[j].is_finite() {
-            return None;
-        }
-        for (i, r) in rhs.iter_mut().enumerate() {
-            *r -= p.columns[j][i] * x[j];
-        }
+    if (0..n).any(|j| !w.basic.contains(&j) && !x[j].is_finite()) {
+        return None;
     }
+    let rhs = basic_rhs(p, &w.basic, &x);
     let basis = DMatrix::from_fn(m, m, |i, row| p.columns[w.basic[row]][i]);
     let values = basis.lu().solve(&nalgebra::DVector::from_vec(rhs))?;
     let scale = p.b.iter().fold(1.0f64, |s, v| s.max(v.abs()));
@@ -263,6 +253,18 @@ impl Extended<'_> {
         upper.extend(std::iter::repeat_n(artificial_upper, m));
         (lower, upper)
     }
+}
+
+/// The rows' right-hand side left for the `basic` columns, b − Σ over the nonbasic columns of
+/// A_j·x_j.
+fn basic_rhs(p: &Problem, basic: &[usize], x: &[f64]) -> Vec<f64> {
+    let mut rhs: Vec<f64> = p.b.to_vec();
+    for j in (0..p.columns.len()).filter(|j| !basic.contains(j) && x[*j] != 0.0) {
+        for (i, r) in rhs.iter_mut().enumerate() {
+            *r -= p.columns[j][i] * x[j];
+        }
+    }
+    rhs
 }
 
 /// Phase 2 from a feasible `state`, the artificial columns held at zero.
