@@ -320,3 +320,42 @@ fn the_static_fit_residuals_jacobian_equals_central_differences() {
     assert!(penalty <= 1e-3, "penalty rows: {penalty:.2e}");
     assert!(mean <= 1e-3, "mean rows: {mean:.2e}");
 }
+
+/// A muscle shorter than its tendon's slack length at every posture (the subclavius with a
+/// 0.25 m tendon, its musculotendon about 0.07 m long) has no fibre: the static fit's
+/// residuals and Jacobian stay finite there (0/0 in the fibre's derivatives made the whole
+/// mean-band row NaN, which the solver read as a vanished gradient).
+#[test]
+fn a_muscle_shorter_than_its_tendon_leaves_the_static_jacobian_finite() {
+    use model_tool::fit::objective::{set, values, variables};
+    use model_tool::fit::{static_objective, statics};
+    use model_tool::model::MuscleParameter;
+    let m = common::model_file("models/shoulder_girdle.xml");
+    let families = statics::families(&m, &targets(&m), false).unwrap();
+    let vars = variables(&m);
+    let subclav = m.muscles.iter().position(|u| u.name == "subclav").unwrap();
+    let lst = vars
+        .iter()
+        .position(|v| v.muscle == subclav && v.kind == MuscleParameter::TendonSlackLength)
+        .unwrap();
+    let mut x = values(&m, &vars);
+    x[lst] = 0.25;
+    let mut work = m.clone();
+    set(&mut work, &vars, &x);
+    let peaks = statics::peaks(&work, &families, &mut statics::Hints::new(&families)).unwrap();
+    assert!(
+        peaks.iter().all(|p| p.fibres[subclav].fibre == 0.0),
+        "the subclavius is slack at every peak"
+    );
+    let (r, j) = static_objective::residuals(&work, &peaks, &vec![true; peaks.len()], &vars);
+    let bad: Vec<(usize, usize)> = (0..j.nrows())
+        .flat_map(|row| (0..j.ncols()).map(move |c| (row, c)))
+        .filter(|&(row, c)| !j[(row, c)].is_finite() || !r[row].is_finite())
+        .collect();
+    assert!(
+        bad.is_empty(),
+        "{} entries not finite: {:?}",
+        bad.len(),
+        &bad[..bad.len().min(5)]
+    );
+}

@@ -125,7 +125,18 @@ impl Unit {
             let strain = self.curves.tendon_strain(force / fom);
             (strain, 1.0 / self.curves.tendon(strain).1)
         };
-        let proj = (mtl - lst * (1.0 + strain)).max(0.0);
+        let proj = mtl - lst * (1.0 + strain);
+        if proj <= 0.0 {
+            // The tendon takes the whole length: no fibre projection, on both sides of any
+            // small move (as a slack unit's force derivatives), where the formulas below divide
+            // 0 by 0 without pennation.
+            return FibreAtForce {
+                fibre: sin,
+                per_force: 0.0,
+                per_optimal_fiber_length: 0.0,
+                per_tendon_slack_length: 0.0,
+            };
+        }
         let l = ((proj / lom).powi(2) + sin * sin).sqrt();
         // ∂l̃/∂proj, and how proj moves with F and Lom through the strain.
         let dl_dproj = proj / (lom * lom * l);
@@ -352,5 +363,41 @@ mod tests {
             }
         }
         assert!(checked >= 100, "{checked}");
+    }
+
+    /// A unit shorter than its tendon's slack length has no fibre projection: without
+    /// pennation the fibre is 0 and its derivatives 0 (what central differences give there),
+    /// not 0/0; with pennation the fibre is sin α₀.
+    #[test]
+    fn a_unit_shorter_than_its_tendon_has_a_finite_fibre() {
+        let (lom, lst) = (0.12, 0.10);
+        for set in [CurveSet::Thesis, CurveSet::Thelen2003] {
+            for pen in [0.0, 0.3] {
+                for rigid in [false, true] {
+                    let make = |lom: f64, lst: f64| unit(set, pen, rigid, true, lom, lst);
+                    let u = make(lom, lst);
+                    for mtl in [0.05, 0.0999] {
+                        let at = u.fibre_at_force(mtl, 0.0, -u.max_isometric_force / lom);
+                        assert_eq!(at.fibre, f64::sin(pen), "{set:?} {pen} {rigid} {mtl}");
+                        let h = 1e-7;
+                        let l = |lom: f64, lst: f64| {
+                            let u = make(lom, lst);
+                            u.fibre_at_force(mtl, 0.0, 0.0).fibre
+                        };
+                        let fd_lom = (l(lom + h, lst) - l(lom - h, lst)) / (2.0 * h);
+                        let fd_lst = (l(lom, lst + h) - l(lom, lst - h)) / (2.0 * h);
+                        assert_eq!(
+                            (
+                                at.per_force,
+                                at.per_optimal_fiber_length,
+                                at.per_tendon_slack_length
+                            ),
+                            (0.0, fd_lom, fd_lst),
+                            "{set:?} {pen} {rigid} {mtl}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }

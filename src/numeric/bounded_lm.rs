@@ -11,8 +11,16 @@
 use nalgebra::{DMatrix, DVector};
 
 /// Residuals and Jacobian (rows: residuals, columns: variables) at a point, or None where the
-/// model cannot be evaluated (treated as an infinitely bad point).
+/// model cannot be evaluated (treated as an infinitely bad point, as is one with a residual or
+/// a derivative that is not finite).
 pub type Evaluation = Option<(DVector<f64>, DMatrix<f64>)>;
+
+/// `e`, or None where a residual or a derivative is not finite: a NaN in the Jacobian would
+/// make the projected gradient read as zero (`f64::max` drops NaN) and stop the run as
+/// converged wherever it appeared.
+fn finite(e: Evaluation) -> Evaluation {
+    e.filter(|(r, j)| r.iter().chain(j.iter()).all(|v| v.is_finite()))
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
@@ -68,7 +76,7 @@ pub fn minimize(
     let n = x0.len();
     let mut x = clamp(&DVector::from_column_slice(x0), lo, hi);
     let mut evaluations = 1;
-    let Some((mut r, mut j)) = evaluate(x.as_slice()) else {
+    let Some((mut r, mut j)) = finite(evaluate(x.as_slice())) else {
         return Outcome {
             x: x.as_slice().to_vec(),
             cost: f64::INFINITY,
@@ -124,7 +132,7 @@ pub fn minimize(
             }
             let trial = clamp(&trial, lo, hi);
             evaluations += 1;
-            let trial_eval = evaluate(trial.as_slice());
+            let trial_eval = finite(evaluate(trial.as_slice()));
             // The reduction the linear model predicted for the (projected) step.
             let predicted = cost - 0.5 * (&r + &j * (&trial - &x)).norm_squared();
             match trial_eval {
@@ -235,5 +243,39 @@ mod tests {
             o.x[0] <= 0.9 && o.cost.is_finite() && o.cost < 0.01,
             "{o:?}"
         );
+    }
+
+    #[test]
+    fn a_jacobian_that_is_not_finite_is_a_failed_evaluation() {
+        // Past x₁ = 0.9 the derivatives are NaN: taken as they are, the projected gradient
+        // there reads as zero and the run would stop at the first such point as converged.
+        let nan_past = |x: &[f64]| {
+            rosenbrock(x).map(|(r, mut j)| {
+                if x[0] > 0.9 {
+                    j[(0, 0)] = f64::NAN;
+                }
+                (r, j)
+            })
+        };
+        let o = minimize(
+            &[-1.2, 1.0],
+            &[-10.0, -10.0],
+            &[10.0, 10.0],
+            Settings::default(),
+            nan_past,
+        );
+        assert!(
+            o.x[0] <= 0.9 && o.cost.is_finite() && o.cost < 0.01,
+            "{o:?}"
+        );
+        // A start where the derivatives are NaN is a start that cannot be evaluated.
+        let o = minimize(
+            &[1.0, 1.0],
+            &[-10.0, -10.0],
+            &[10.0, 10.0],
+            Settings::default(),
+            nan_past,
+        );
+        assert!(o.cost.is_infinite() && o.iterations == 0, "{o:?}");
     }
 }
