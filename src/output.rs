@@ -222,6 +222,8 @@ impl Outputs {
         }
         let target = resolved(path).ok_or_else(|| OutputError::NoFolder(path.to_path_buf()))?;
         let probe = beside(&target, "tmp", usize::MAX);
+        // Under the lock, so an interruption waits until the probe is gone.
+        let _live = lock();
         write_new(&probe, b"").map_err(|source| OutputError::NotWritable {
             path: path.to_path_buf(),
             source,
@@ -251,6 +253,8 @@ impl Outputs {
         }
         let target = resolved(path).ok_or_else(|| OutputError::NoFolder(path.to_path_buf()))?;
         let probe = beside(&target, "tmp", usize::MAX);
+        // Under the lock, so an interruption waits until the probe is gone.
+        let _live = lock();
         std::fs::create_dir(&probe).map_err(|source| OutputError::NotWritable {
             path: path.to_path_buf(),
             source,
