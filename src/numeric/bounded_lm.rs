@@ -257,25 +257,22 @@ mod tests {
                 (r, j)
             })
         };
-        let o = minimize(
-            &[-1.2, 1.0],
-            &[-10.0, -10.0],
-            &[10.0, 10.0],
-            Settings::default(),
-            nan_past,
-        );
+        let from = |x0: &[f64]| {
+            minimize(
+                x0,
+                &[-10.0, -10.0],
+                &[10.0, 10.0],
+                Settings::default(),
+                nan_past,
+            )
+        };
+        let o = from(&[-1.2, 1.0]);
         assert!(
             o.x[0] <= 0.9 && o.cost.is_finite() && o.cost < 0.01,
             "{o:?}"
         );
         // A start where the derivatives are NaN is a start that cannot be evaluated.
-        let o = minimize(
-            &[1.0, 1.0],
-            &[-10.0, -10.0],
-            &[10.0, 10.0],
-            Settings::default(),
-            nan_past,
-        );
+        let o = from(&[1.0, 1.0]);
         assert!(o.cost.is_infinite() && o.iterations == 0, "{o:?}");
     }
 }
