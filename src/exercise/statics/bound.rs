@@ -58,19 +58,55 @@ fn bound_with(
     Some(bound)
 }
 
-/// The bound from `y` at `eq` under `model`'s parameters, solving only the end of each
-/// muscle's range that the bound takes (the full force where its cost is positive, the passive
-/// where negative): half the fibre–tendon equilibria of `Bounds::at`, or fewer. The full force
-/// is taken as solved, not floored at the passive as `Bounds::at` does (they differ by
-/// rounding, well inside PRUNE_MARGIN). `None` where `y` is not dual feasible or an
-/// equilibrium fails.
-fn lazy_bound(model: &Model, eq: &Equilibrium, y: &[f64]) -> Option<f64> {
+/// Each point's muscle forces at activation 0 and 1 under one parameter set, each solved at most
+/// once: the lazy bound solves one end, the programme's ranges then reuse it.
+struct Forces<'m> {
+    model: &'m Model,
+    solved: Vec<Vec<[Option<f64>; 2]>>,
+}
+
+impl<'m> Forces<'m> {
+    fn new(model: &'m Model, points: usize) -> Forces<'m> {
+        Forces {
+            model,
+            solved: vec![Vec::new(); points],
+        }
+    }
+
+    /// Muscle `i`'s force at activation `a` (0 or 1) at point `k`, whose equilibrium is `eq`.
+    fn at(&mut self, k: usize, eq: &Equilibrium, i: usize, a: f64) -> Result<f64, StaticError> {
+        let point = &mut self.solved[k];
+        if point.is_empty() {
+            point.resize(self.model.muscles.len(), [None; 2]);
+        }
+        let end = &mut point[i][usize::from(a > 0.0)];
+        if let Some(f) = *end {
+            return Ok(f);
+        }
+        let f = Bounds::force_at(self.model, eq, i, a)?;
+        *end = Some(f);
+        Ok(f)
+    }
+
+    /// Point `k`'s force ranges, as `Bounds::at`.
+    fn bounds(&mut self, k: usize, eq: &Equilibrium) -> Result<Bounds, StaticError> {
+        let model = self.model;
+        Bounds::from_forces(model, |i, a| self.at(k, eq, i, a))
+    }
+}
+
+/// The bound from `y` at point `k` (equilibrium `eq`), solving only the end of each muscle's
+/// range that the bound takes (the full force where its cost is positive, the passive where
+/// negative): half the fibre–tendon equilibria of `Bounds::at`, or fewer. The full force is
+/// taken as solved, not floored at the passive as `Bounds::at` does (they differ by rounding,
+/// well inside PRUNE_MARGIN). `None` where `y` is not dual feasible or an equilibrium fails.
+fn lazy_bound(forces: &mut Forces, k: usize, eq: &Equilibrium, y: &[f64]) -> Option<f64> {
     bound_with(eq, y, |i, cost| {
         if cost == 0.0 {
             return Some(0.0);
         }
         let activation = if cost > 0.0 { 1.0 } else { 0.0 };
-        let force = Bounds::force_at(model, eq, i, activation).ok()?;
+        let force = forces.at(k, eq, i, activation).ok()?;
         force.is_finite().then_some(cost * force)
     })
 }
@@ -113,50 +149,54 @@ pub struct Scan {
 /// multipliers are kept in `hints` for the next scan.
 pub fn scan(model: &Model, points: &[Option<&Equilibrium>], hints: &mut [Option<Largest>]) -> Scan {
     let mut errors: Vec<(usize, StaticError)> = Vec::new();
+    let mut forces = Forces::new(model, points.len());
     // Each point's force ranges, solved with its programme (`None` until then).
     let mut ranges: Vec<Option<Option<Bounds>>> = vec![None; points.len()];
     let mut best: Option<Best> = None;
     let mut solved = 0;
-    let mut solve =
-        |k: usize, warm: Option<usize>, best: &mut Option<Best>, hints: &mut [Option<Largest>]| {
-            let Some(eq) = points[k] else {
-                return;
-            };
-            let range = ranges[k].get_or_insert_with(|| match Bounds::at(model, eq) {
-                Ok(b) => Some(b),
-                Err(e) => {
-                    errors.push((k, e));
-                    None
-                }
-            });
-            let Some(bounds) = range.as_ref() else {
-                return;
-            };
-            solved += 1;
-            let basis = warm.and_then(|j| hints[j].as_ref()?.basis.clone());
-            match programme::largest_from(eq, bounds, basis.as_ref()) {
-                Ok(largest) => {
-                    hints[k] = Some(largest.clone());
-                    let better = best.as_ref().is_none_or(|b| {
-                        largest.force > b.largest.force
-                            || (largest.force == b.largest.force && k < b.point)
-                    });
-                    if better {
-                        *best = Some(Best {
-                            point: k,
-                            bounds: bounds.clone(),
-                            largest,
-                        });
-                    }
-                }
-                Err(e) => errors.push((k, StaticError::Programme(e))),
-            }
+    let mut solve = |k: usize,
+                     warm: Option<usize>,
+                     forces: &mut Forces,
+                     best: &mut Option<Best>,
+                     hints: &mut [Option<Largest>]| {
+        let Some(eq) = points[k] else {
+            return;
         };
+        let range = ranges[k].get_or_insert_with(|| match forces.bounds(k, eq) {
+            Ok(b) => Some(b),
+            Err(e) => {
+                errors.push((k, e));
+                None
+            }
+        });
+        let Some(bounds) = range.as_ref() else {
+            return;
+        };
+        solved += 1;
+        let basis = warm.and_then(|j| hints[j].as_ref()?.basis.clone());
+        match programme::largest_from(eq, bounds, basis.as_ref()) {
+            Ok(largest) => {
+                hints[k] = Some(largest.clone());
+                let better = best.as_ref().is_none_or(|b| {
+                    largest.force > b.largest.force
+                        || (largest.force == b.largest.force && k < b.point)
+                });
+                if better {
+                    *best = Some(Best {
+                        point: k,
+                        bounds: bounds.clone(),
+                        largest,
+                    });
+                }
+            }
+            Err(e) => errors.push((k, StaticError::Programme(e))),
+        }
+    };
     let mut done = vec![false; points.len()];
     if hints.iter().all(Option::is_none) {
         let mut previous = None;
         for k in (0..points.len()).step_by(SEED_STRIDE) {
-            solve(k, previous, &mut best, hints);
+            solve(k, previous, &mut forces, &mut best, hints);
             done[k] = true;
             previous = hints[k].is_some().then_some(k).or(previous);
         }
@@ -174,7 +214,7 @@ pub fn scan(model: &Model, points: &[Option<&Equilibrium>], hints: &mut [Option<
         .filter_map(|k| {
             let eq = points[k]?;
             let bound = lent[k]
-                .and_then(|j| lazy_bound(model, eq, &hints[j].as_ref()?.multipliers))
+                .and_then(|j| lazy_bound(&mut forces, k, eq, &hints[j].as_ref()?.multipliers))
                 .unwrap_or(f64::INFINITY);
             Some((bound, k))
         })
@@ -187,7 +227,7 @@ pub fn scan(model: &Model, points: &[Option<&Equilibrium>], hints: &mut [Option<
                 break;
             }
         }
-        solve(k, lent[k], &mut best, hints);
+        solve(k, lent[k], &mut forces, &mut best, hints);
     }
     errors.sort_by_key(|e| e.0);
     Scan {

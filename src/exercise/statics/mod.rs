@@ -83,14 +83,21 @@ impl Bounds {
     /// Each muscle's passive and full force at the lengths of `equilibrium` with `model`'s
     /// parameters.
     pub fn at(model: &Model, equilibrium: &Equilibrium) -> Result<Bounds, StaticError> {
+        Bounds::from_forces(model, |i, a| Bounds::force_at(model, equilibrium, i, a))
+    }
+
+    /// The ranges from `force(i, a)`, muscle i's equilibrium force at activation a (0 or 1).
+    pub fn from_forces(
+        model: &Model,
+        mut force: impl FnMut(usize, f64) -> Result<f64, StaticError>,
+    ) -> Result<Bounds, StaticError> {
         let mut bounds = Bounds {
             passive: Vec::with_capacity(model.muscles.len()),
             active: Vec::with_capacity(model.muscles.len()),
         };
         for (i, muscle) in model.muscles.iter().enumerate() {
-            let at = |a: f64| Bounds::force_at(model, equilibrium, i, a);
             // The force rises with activation; rounding may not.
-            let (passive, active) = (at(0.0)?, at(1.0)?);
+            let (passive, active) = (force(i, 0.0)?, force(i, 1.0)?);
             if !(passive.is_finite() && active.is_finite()) {
                 return Err(StaticError::Unbounded {
                     muscle: muscle.name.clone(),
