@@ -692,7 +692,9 @@ fn the_static_tables_of_the_all_12_fit() {
 
 /// The all-12 static fit with a longer search (`--restarts 60`, 60 kicked restarts from the
 /// best point so far): the figures docs/reproduction.md reads for what the search reaches
-/// (Σ|error|, the parameters on a bound, the active fibres outside 0.5–1.5 Lom).
+/// (Σ|error|, the parameters on a bound, the active fibres outside 0.5–1.5 Lom), and what each
+/// parameter on a bound buys: Σ|error| and the exercise it moves most with that parameter moved
+/// off its bound (Lom ×1.1, ×1.2, ×1.5; Lst to 2, 5, 10, 20 mm), every other one as fitted.
 #[test]
 fn the_static_fit_with_a_longer_search() {
     let (dir, out) = static_fit(
@@ -713,21 +715,109 @@ fn the_static_fit_with_a_longer_search() {
                 v["max"].as_f64().unwrap(),
             );
             if x <= lo || x >= hi {
-                on_bound.push(format!("{name}({}) {x}", p["muscle"].as_str().unwrap()));
+                let muscle = p["muscle"].as_str().unwrap().to_string();
+                on_bound.push((format!("{name}({muscle}) {x}"), muscle, key, x, x <= lo));
             }
         }
     }
-    let fitted = static_json(dir.join("fitted.xml").to_str().unwrap());
+    let fitted_path = dir.join("fitted.xml");
+    let fitted = static_json(fitted_path.to_str().unwrap());
+    let text = std::fs::read_to_string(&fitted_path).unwrap();
+    let mut off_bound = String::new();
+    for (label, muscle, key, x, low) in &on_bound {
+        assert!(low, "{label} is on its upper bound");
+        let (tag, moves): (&str, Vec<(String, f64)>) = if *key == "optimal_fiber_length_m" {
+            let f = [1.1, 1.2, 1.5];
+            (
+                "optimal_fiber_length",
+                f.iter().map(|f| (format!("×{f}"), x * f)).collect(),
+            )
+        } else {
+            let mm = [2.0, 5.0, 10.0, 20.0];
+            (
+                "tendon_slack_length",
+                mm.iter().map(|m| (format!("{m} mm"), m / 1000.0)).collect(),
+            )
+        };
+        off_bound += &format!("{label} off its bound:");
+        let mut most_moved = None;
+        for (what, value) in moves {
+            let moved = dir.join("moved.xml");
+            std::fs::write(&moved, with_parameter(&text, muscle, tag, value)).unwrap();
+            let run = static_json(moved.to_str().unwrap());
+            // The exercise whose error moves most.
+            let (name, before, after) = fitted["exercises"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .zip(run["exercises"].as_array().unwrap())
+                .map(|(a, b)| {
+                    let e = |r: &serde_json::Value| r["error_pct"].as_f64().unwrap();
+                    (a["name"].as_str().unwrap().to_string(), e(a), e(b))
+                })
+                .max_by(|a, b| (a.2 - a.1).abs().total_cmp(&(b.2 - b.1).abs()))
+                .unwrap();
+            off_bound += &format!(
+                " {what}: Σ {:.1} ({name} {before:+.1} → {after:+.1} %);",
+                run["total_abs_error_pct"].as_f64().unwrap()
+            );
+            most_moved.get_or_insert(name);
+        }
+        // The muscle at the exercise it moves most, in the fitted model.
+        let name = most_moved.unwrap();
+        let exercise = fitted["exercises"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["name"] == name.as_str())
+            .unwrap();
+        let muscles = exercise["muscles"].as_array().unwrap();
+        let it = muscles
+            .iter()
+            .find(|m| m["name"] == muscle.as_str())
+            .unwrap();
+        let full: Vec<&str> = muscles
+            .iter()
+            .filter(|m| m["activation"].as_f64().unwrap() >= 1.0 - 1e-9)
+            .map(|m| m["name"].as_str().unwrap())
+            .collect();
+        let contact = exercise["contact_forces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["normal_force_n"].as_f64().unwrap())
+            .fold(0.0f64, f64::max);
+        off_bound += &format!(
+            "\n  at {name}: {muscle} a {:.2}, {:.1} N, {:.2} N per N of full force, l/Lom {:.2}; \
+             fully active: {}; largest contact force {contact:.1} N\n",
+            it["activation"].as_f64().unwrap(),
+            it["force_n"].as_f64().unwrap(),
+            it["force_per_full_force"].as_f64().unwrap(),
+            it["normalized_fiber_length"].as_f64().unwrap(),
+            full.join(" ")
+        );
+    }
+    let labels: Vec<&str> = on_bound.iter().map(|b| b.0.as_str()).collect();
     let figures = format!(
-        "{}\nruns {}, evaluations {}\nparameters on a bound: {}\n",
+        "{}\nruns {}, evaluations {}\nparameters on a bound: {}\n{off_bound}",
         static_figures(&fitted),
         json["runs"].as_array().unwrap().len(),
         json["evaluations"],
-        on_bound.join(", ")
+        labels.join(", ")
     );
     common::with_snapshots("", || {
         insta::assert_snapshot!("fit_static_restarts_figures", figures);
     });
+}
+
+/// Model file `text` with muscle `muscle`'s `tag` element (optimal_fiber_length or
+/// tendon_slack_length) set to `value`, its bounds kept.
+fn with_parameter(text: &str, muscle: &str, tag: &str, value: f64) -> String {
+    let start = text.find(&format!("<Muscle name=\"{muscle}\">")).unwrap();
+    let open = start + text[start..].find(&format!("<{tag} ")).unwrap();
+    let body = open + text[open..].find('>').unwrap() + 1;
+    let close = body + text[body..].find('<').unwrap();
+    format!("{}{value}{}", &text[..body], &text[close..])
 }
 
 /// `fit --method static` of the default model on the Garner & Shim targets with `extra`
