@@ -495,7 +495,9 @@ fn the_least_effort_pattern_meets_its_optimality_conditions() {
 /// The pruned scan (`bound.rs`) finds the same best point and F* (to 1e-12; measured 5.4e-16, the
 /// simplex started from the kept bases) as solving every traced point from phase 1, over a
 /// sequence of parameter sets that carry the multipliers and bases from one to the next as the
-/// fit does, and solves fewer programmes (1770 of 5233).
+/// fit does, and solves fewer programmes (1194 of 5233). Without the kept proofs of
+/// infeasibility (every infeasible posture solved again) it finds the same point, F* and
+/// multipliers to the bit, solving 1770.
 #[test]
 fn the_pruned_scan_equals_the_full_scan() {
     use model_tool::exercise::statics::{bound, programme};
@@ -504,13 +506,29 @@ fn the_pruned_scan_equals_the_full_scan() {
         .iter()
         .map(|f| vec![None; f.points.len()])
         .collect();
+    let mut infeasible: Vec<Vec<Option<Vec<f64>>>> = families
+        .iter()
+        .map(|f| vec![None; f.points.len()])
+        .collect();
+    let mut unproved_hints = hints.clone();
     let mut rng = common::Rng::new(5);
     let mut model = m.clone();
-    let (mut pruned, mut full, mut worst) = (0, 0, 0.0f64);
+    let (mut pruned, mut full, mut worst, mut unproved) = (0, 0, 0.0f64, 0);
     for _ in 0..6 {
-        for (f, h) in families.iter().zip(&mut hints) {
+        for (((f, h), i), u) in families
+            .iter()
+            .zip(&mut hints)
+            .zip(&mut infeasible)
+            .zip(&mut unproved_hints)
+        {
             let points: Vec<_> = f.points.iter().map(Option::as_ref).collect();
-            let scan = bound::scan(&model, &points, h);
+            let scan = bound::scan(&model, &points, h, i);
+            let again = bound::scan(&model, &points, u, &mut vec![None; points.len()]);
+            let (a, b) = (scan.best.as_ref().unwrap(), again.best.as_ref().unwrap());
+            assert_eq!(a.point, b.point, "{}", f.target.exercise);
+            assert_eq!(a.largest.force.to_bits(), b.largest.force.to_bits());
+            assert_eq!(a.largest.multipliers, b.largest.multipliers);
+            unproved += again.solved;
             let mut best: Option<(usize, f64)> = None;
             for (k, eq) in points.iter().enumerate() {
                 let Some(eq) = eq else { continue };
@@ -538,8 +556,14 @@ fn the_pruned_scan_equals_the_full_scan() {
         }
         perturb(&mut model, &mut rng, 0.03);
     }
-    eprintln!("{pruned} programmes solved of {full}; F* within {worst:.1e}");
+    eprintln!(
+        "{pruned} programmes solved of {full} ({unproved} without the proofs); F* within {worst:.1e}"
+    );
     assert!(pruned < full / 2, "{pruned} of {full}");
+    assert!(
+        pruned < unproved,
+        "{pruned} with the proofs, {unproved} without"
+    );
     assert!(worst <= 1e-12, "F* differs by {worst:e}");
 }
 

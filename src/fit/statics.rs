@@ -90,17 +90,25 @@ impl Peak {
 /// point's force under new parameters, so a scan solves only the points that can be best
 /// (`bound.rs`).
 #[derive(Clone, Debug)]
-pub struct Hints(Vec<Vec<Option<Largest>>>);
+pub struct Hints {
+    largest: Vec<Vec<Option<Largest>>>,
+    /// Per family and point, the multipliers that proved it infeasible when last solved.
+    infeasible: Vec<Vec<Option<Vec<f64>>>>,
+}
 
 impl Hints {
     /// No multipliers yet for any point of `families`.
     pub fn new(families: &[StaticFamily]) -> Hints {
-        Hints(
-            families
+        Hints {
+            largest: families
                 .iter()
                 .map(|f| vec![None; f.points.len()])
                 .collect(),
-        )
+            infeasible: families
+                .iter()
+                .map(|f| vec![None; f.points.len()])
+                .collect(),
+        }
     }
 }
 
@@ -113,8 +121,9 @@ pub fn peaks(
     // As `crate::parallel::try_map`, each family with its own multipliers.
     let peaks: Vec<_> = families
         .par_iter()
-        .zip(hints.0.par_iter_mut())
-        .map(|(f, h)| peak(model, f, h))
+        .zip(hints.largest.par_iter_mut())
+        .zip(hints.infeasible.par_iter_mut())
+        .map(|((f, h), i)| peak(model, f, h, i))
         .collect();
     peaks.into_iter().collect()
 }
@@ -123,6 +132,7 @@ fn peak(
     model: &Model,
     family: &StaticFamily,
     hints: &mut [Option<Largest>],
+    infeasible: &mut [Option<Vec<f64>>],
 ) -> Result<Peak, SimulationError> {
     let exercise = &family.target.exercise;
     let failed = |reason: String| {
@@ -133,7 +143,7 @@ fn peak(
     };
     // The equilibria are borrowed for the scan; the best point's programme is built once.
     let points: Vec<Option<&Equilibrium>> = family.points.iter().map(Option::as_ref).collect();
-    let scan = bound::scan(model, &points, hints);
+    let scan = bound::scan(model, &points, hints, infeasible);
     let best = scan.best.map(|b| {
         let k = b.point;
         (

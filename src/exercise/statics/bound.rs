@@ -10,7 +10,7 @@
 //! point with other muscle parameters stay dual feasible there, and their bound stays close.
 
 use super::equilibrium::Equilibrium;
-use super::programme::{self, Bounds, Largest};
+use super::programme::{self, Bounds, Largest, ProgrammeError};
 use super::{StaticError, StaticPosture};
 use crate::model::Model;
 
@@ -111,6 +111,47 @@ fn lazy_bound(forces: &mut Forces, k: usize, eq: &Equilibrium, y: &[f64]) -> Opt
     })
 }
 
+/// How far above zero a certificate's bound on the rows' least residual must be, as a share of
+/// the rows' scale, to count as proof: 10⁴ times the simplex's feasibility tolerance (10⁻¹⁰ of
+/// that scale, `simplex.rs`), so phase 1 would end infeasible there as well.
+const CERTAIN: f64 = 1e-6;
+/// What a proof's y·r may exceed zero by for a column over [0, ∞) (per unit of the column's
+/// largest entry): rounding of a product that is zero in exact arithmetic (seen up to 6e-17).
+const ROUNDING: f64 = 1e-12;
+
+/// Whether multipliers `y` (`programme::infeasibility`, |y_q| ≤ 1) prove that no forces within
+/// `bounds` hold the girdle at `eq`: y·(−g) − Σ_m max over [P_m, A_m] of (y·r_m)·F_m bounds the
+/// rows' least residual from below (weak duality), and the contacts and F, which range over
+/// [0, ∞), must not be able to lower it (y·r ≤ 0). The columns depend on the posture alone, so a
+/// proof from earlier parameters needs only the new ranges.
+fn proves_infeasible(eq: &Equilibrium, bounds: &Bounds, y: &[f64]) -> bool {
+    let c = &eq.columns;
+    let along =
+        |column: &[f64]| -> f64 { eq.free.iter().zip(y).map(|(&q, y)| y * column[q]).sum() };
+    // (To rounding: y·r is exactly zero for a column phase 1 left basic.)
+    if c.contacts
+        .iter()
+        .chain(std::iter::once(&c.apparatus))
+        .any(|r| along(r) > ROUNDING * r.iter().fold(1.0f64, |s, v| s.max(v.abs())))
+    {
+        return false;
+    }
+    let b: Vec<f64> = eq.free.iter().map(|&q| -c.gravity[q]).collect();
+    let mut residual = b.clone();
+    let mut scale = 1.0f64;
+    let mut least: f64 = b.iter().zip(y).map(|(b, y)| b * y).sum();
+    for (i, r) in c.muscles.iter().enumerate() {
+        let cost = along(r);
+        least -= (cost * bounds.passive[i]).max(cost * bounds.active[i]);
+        for (row, &q) in eq.free.iter().enumerate() {
+            residual[row] -= r[q] * bounds.passive[i];
+            scale = scale.max((r[q] * bounds.active[i]).abs());
+        }
+    }
+    let scale = b.iter().chain(&residual).fold(scale, |s, v| s.max(v.abs()));
+    least > CERTAIN * scale
+}
+
 /// A family's best point: its index, force ranges and largest force.
 #[derive(Clone, Debug)]
 pub struct Best {
@@ -146,8 +187,15 @@ pub struct Scan {
 /// `model`'s parameters, the same as solving every point's programme: a point is skipped only
 /// where a bound from multipliers (its own in `hints`, else its nearest point's) is below the
 /// best force found. Points are solved in the order of their bounds; each solved point's
-/// multipliers are kept in `hints` for the next scan.
-pub fn scan(model: &Model, points: &[Option<&Equilibrium>], hints: &mut [Option<Largest>]) -> Scan {
+/// multipliers are kept in `hints` for the next scan. A point found infeasible keeps the
+/// multipliers that prove it in `infeasible`; while they still prove it under new parameters
+/// its programme is not solved again (phase 1 would end infeasible there too).
+pub fn scan(
+    model: &Model,
+    points: &[Option<&Equilibrium>],
+    hints: &mut [Option<Largest>],
+    infeasible: &mut [Option<Vec<f64>>],
+) -> Scan {
     let mut errors: Vec<(usize, StaticError)> = Vec::new();
     let mut forces = Forces::new(model, points.len());
     // Each point's force ranges, solved with its programme (`None` until then).
@@ -172,9 +220,24 @@ pub fn scan(model: &Model, points: &[Option<&Equilibrium>], hints: &mut [Option<
         let Some(bounds) = range.as_ref() else {
             return;
         };
+        if infeasible[k]
+            .as_ref()
+            .is_some_and(|y| proves_infeasible(eq, bounds, y))
+        {
+            errors.push((k, StaticError::Programme(ProgrammeError::Infeasible)));
+            return;
+        }
         solved += 1;
         let basis = warm.and_then(|j| hints[j].as_ref()?.basis.clone());
-        match programme::largest_from(eq, bounds, basis.as_ref()) {
+        let outcome = programme::largest_or_proof(eq, bounds, basis.as_ref());
+        let outcome = outcome.map_err(|(e, proof)| {
+            infeasible[k] = proof;
+            e
+        });
+        if outcome.is_ok() {
+            infeasible[k] = None;
+        }
+        match outcome {
             Ok(largest) => {
                 hints[k] = Some(largest.clone());
                 let better = best.as_ref().is_none_or(|b| {

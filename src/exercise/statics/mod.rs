@@ -211,7 +211,12 @@ impl Simulator<'_> {
             .map(|p| self.equilibrium_at(protocol, stabilised, &p.q).ok())
             .collect();
         let points: Vec<Option<&Equilibrium>> = equilibria.iter().map(Option::as_ref).collect();
-        let scan = bound::scan(m, &points, &mut vec![None; points.len()]);
+        let scan = bound::scan(
+            m,
+            &points,
+            &mut vec![None; points.len()],
+            &mut vec![None; points.len()],
+        );
         let Some(best) = scan.best else {
             return Err(ExerciseError::Static {
                 exercise: exercise.into(),

@@ -23,9 +23,12 @@ const STALL: usize = 8;
 /// Steps per phase before the solve gives up (the programme needs a few tens).
 const MAX_STEPS: usize = 10_000;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
-    Infeasible,
+    /// With multipliers y (every |y_i| ≤ 1) that prove it: y·b − Σ_j max over x_j's range of
+    /// (y·A_j)·x_j is a lower bound on Σ_i |b − A x|_i over every x within the bounds (weak
+    /// duality), positive here.
+    Infeasible(Vec<f64>),
     Unbounded,
     /// The step limit was reached (degenerate cycling that Bland's rule did not end).
     Stalled,
@@ -295,6 +298,25 @@ fn phase_2(e: &Extended, mut state: State) -> Result<Vertex, Outcome> {
 
 /// The optimal vertex of `p`, from phase 1.
 pub fn solve(p: &Problem) -> Result<Vertex, Outcome> {
+    let (e, state, phase1) = phase_1(p)?;
+    if phase1.infeasible {
+        let largest = phase1.y.iter().fold(1.0f64, |s, y| s.max(y.abs()));
+        return Err(Outcome::Infeasible(
+            phase1.y.iter().map(|y| y / largest).collect(),
+        ));
+    }
+    phase_2(&e, state)
+}
+
+/// Phase 1's end: whether the artificials' sum stayed above the feasibility tolerance, and the
+/// multipliers of the sum's minimisation.
+struct Phase1 {
+    infeasible: bool,
+    y: Vec<f64>,
+}
+
+/// Phase 1 of `p`: the artificials' sum minimised from every column on its lower bound.
+fn phase_1<'a>(p: &'a Problem<'a>) -> Result<(Extended<'a>, State, Phase1), Outcome> {
     let (m, n) = (p.b.len(), p.columns.len());
     // Artificial column i is sign_i·e_i with the row's residual at the lower bounds.
     let residual: Vec<f64> = (0..m)
@@ -320,7 +342,7 @@ pub fn solve(p: &Problem) -> Result<Vertex, Outcome> {
             .chain(&residual)
             .fold(1.0f64, |s, v| s.max(v.abs()));
     let phase1: Vec<f64> = (0..n + m).map(|j| if j < n { 0.0 } else { 1.0 }).collect();
-    iterate(
+    let y = iterate(
         &mut state,
         &|j, i| e.column(j, i),
         &phase1,
@@ -328,10 +350,8 @@ pub fn solve(p: &Problem) -> Result<Vertex, Outcome> {
         &upper,
         p.b,
     )?;
-    if state.x[n..].iter().sum::<f64>() > FEASIBILITY * scale {
-        return Err(Outcome::Infeasible);
-    }
-    phase_2(&e, state)
+    let infeasible = state.x[n..].iter().sum::<f64>() > FEASIBILITY * scale;
+    Ok((e, state, Phase1 { infeasible, y }))
 }
 
 /// Simplex steps from `state` until optimal for `cost`; the final multipliers.
@@ -543,16 +563,39 @@ mod tests {
         let inf = f64::INFINITY;
         // x1 + x2 = −1 with x ≥ 0.
         let cols = vec![vec![1.0], vec![1.0]];
-        assert_eq!(
+        assert!(matches!(
             run(&cols, &[-1.0], &[0.0, 0.0], &[0.0; 2], &[inf; 2]).unwrap_err(),
-            Outcome::Infeasible
-        );
+            Outcome::Infeasible(_)
+        ));
         // max x1 over x1 − x2 = 0.
         let cols = vec![vec![1.0], vec![-1.0]];
         assert_eq!(
             run(&cols, &[0.0], &[-1.0, 0.0], &[0.0; 2], &[inf; 2]).unwrap_err(),
             Outcome::Unbounded
         );
+    }
+
+    /// x1 + x2 = −1 with x ≥ 0 has no solution; the multipliers that prove it have |y| ≤ 1 and
+    /// y·b − Σ_j max over x_j ≥ 0 of (y·A_j)·x_j = 1, the least residual |x1 + x2 + 1| (at
+    /// x = 0).
+    #[test]
+    fn an_infeasible_programme_comes_with_its_proof() {
+        let cols = vec![vec![1.0], vec![1.0]];
+        let problem = |b: &'static [f64]| Problem {
+            columns: &cols,
+            b,
+            cost: &[0.0, 0.0],
+            lower: &[0.0; 2],
+            upper: &[f64::INFINITY; 2],
+        };
+        let Err(Outcome::Infeasible(y)) = solve(&problem(&[-1.0])) else {
+            panic!("not infeasible");
+        };
+        assert!(y.iter().all(|y| y.abs() <= 1.0));
+        let along: Vec<f64> = cols.iter().map(|c| c[0] * y[0]).collect();
+        assert!(along.iter().all(|a| *a <= 0.0), "{along:?}");
+        assert!((-y[0] - 1.0).abs() < 1e-12, "{y:?}");
+        assert!(solve(&problem(&[1.0])).is_ok());
     }
 
     /// Beale's example, which cycles under Dantzig's rule with the textbook tie-breaking:
