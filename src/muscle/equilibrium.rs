@@ -91,8 +91,13 @@ impl Unit {
     /// geometry), and the residual f_T − fibre force (Fom units) with the partial derivatives
     /// the solve and the parameter sensitivities need.
     pub(super) fn evaluate(&self, mtl: f64, l: f64, activation: f64) -> (State, Partials) {
+        self.evaluate_with(mtl, l, activation, self.thickness())
+    }
+
+    /// `evaluate` with the fibre's thickness `h` = Lom·sin α0 given (the solve's iterations take
+    /// it once: the sine was an eighth of a static fit's time).
+    fn evaluate_with(&self, mtl: f64, l: f64, activation: f64, h: f64) -> (State, Partials) {
         let lom = self.optimal_fiber_length;
-        let h = self.thickness();
         let fiber = l * lom;
         let proj = (fiber * fiber - h * h).max(0.0).sqrt();
         let cos = if fiber > 0.0 { proj / fiber } else { 0.0 };
@@ -170,7 +175,7 @@ impl Unit {
         // The fibre length where the tendon is exactly slack: the longest the fibre can be.
         let hi = ((mtl - lst).powi(2) + h * h).sqrt() / lom;
         if self.rigid_tendon {
-            let (mut state, _) = self.evaluate(mtl, hi, activation);
+            let (mut state, _) = self.evaluate_with(mtl, hi, activation, h);
             state.tendon_length = lst;
             state.tendon_strain = 0.0;
             state.force = state.active_force + state.passive_force;
@@ -184,7 +189,7 @@ impl Unit {
             hi - (self.curves.tendon_strain(activation + 0.01) * lst / lom).min(0.5 * (hi - lo));
         let mut residual = f64::INFINITY;
         for iteration in 1..=MAX_ITERATIONS {
-            let (mut state, d) = self.evaluate(mtl, l, activation);
+            let (mut state, d) = self.evaluate_with(mtl, l, activation, h);
             let (r, slope) = (d.residual, d.slope);
             residual = r;
             if r.abs() <= TOLERANCE {
@@ -203,7 +208,7 @@ impl Unit {
                 0.5 * (lo + hi)
             };
             if hi - lo <= 1e-15 * hi {
-                let (mut state, _) = self.evaluate(mtl, l, activation);
+                let (mut state, _) = self.evaluate_with(mtl, l, activation, h);
                 state.iterations = iteration;
                 return Ok(state);
             }
