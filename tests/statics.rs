@@ -497,7 +497,8 @@ fn the_least_effort_pattern_meets_its_optimality_conditions() {
 /// sequence of parameter sets that carry the multipliers and bases from one to the next as the
 /// fit does, and solves fewer programmes (1194 of 5233). Without the kept proofs of
 /// infeasibility (every infeasible posture solved again) it finds the same point, F* and
-/// multipliers to the bit, solving 1770.
+/// multipliers to the bit, solving 1770. The points' ceilings leave 2367 of the 5917 bounds to
+/// solve.
 #[test]
 fn the_pruned_scan_equals_the_full_scan() {
     use model_tool::exercise::statics::{bound, programme};
@@ -514,6 +515,7 @@ fn the_pruned_scan_equals_the_full_scan() {
     let mut rng = common::Rng::new(5);
     let mut model = m.clone();
     let (mut pruned, mut full, mut worst, mut unproved) = (0, 0, 0.0f64, 0);
+    let (mut bounded, mut exact_bounds) = (0, 0);
     for _ in 0..6 {
         for (((f, h), i), u) in families
             .iter()
@@ -529,6 +531,7 @@ fn the_pruned_scan_equals_the_full_scan() {
             assert_eq!(a.largest.force.to_bits(), b.largest.force.to_bits());
             assert_eq!(a.largest.multipliers, b.largest.multipliers);
             unproved += again.solved;
+            (bounded, exact_bounds) = (bounded + scan.bounded, exact_bounds + scan.exact_bounds);
             let mut best: Option<(usize, f64)> = None;
             for (k, eq) in points.iter().enumerate() {
                 let Some(eq) = eq else { continue };
@@ -557,8 +560,10 @@ fn the_pruned_scan_equals_the_full_scan() {
         perturb(&mut model, &mut rng, 0.03);
     }
     eprintln!(
-        "{pruned} programmes solved of {full} ({unproved} without the proofs); F* within {worst:.1e}"
+        "{pruned} programmes solved of {full} ({unproved} without the proofs); F* within \
+         {worst:.1e}; {exact_bounds} bounds solved of {bounded}"
     );
+    assert!(exact_bounds < bounded / 2, "{exact_bounds} of {bounded}");
     assert!(pruned < full / 2, "{pruned} of {full}");
     assert!(
         pruned < unproved,

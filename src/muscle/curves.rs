@@ -114,6 +114,20 @@ pub struct Curves {
 }
 
 impl Curves {
+    /// The l̃ where f_L is largest: f_L rises up to it and falls beyond (the thesis's data do,
+    /// and the monotone cubic keeps each piece between its knots), and is at most 1.
+    pub fn active_peak(&self) -> f64 {
+        match self.set {
+            CurveSet::Thesis => {
+                let top = (0..FL_POINTS.len())
+                    .max_by(|&a, &b| FL_POINTS[a].total_cmp(&FL_POINTS[b]))
+                    .unwrap_or(0);
+                FL_START + FL_STEP * top as f64
+            }
+            CurveSet::Thelen2003 => 1.0,
+        }
+    }
+
     /// f_L(l̃) and df_L/dl̃.
     pub fn active(&self, l: f64) -> (f64, f64) {
         match self.set {

@@ -161,6 +161,25 @@ impl Unit {
         }
     }
 
+    /// An upper bound on the equilibrium force at activation 1 and musculotendon length `mtl`
+    /// (m), N, without solving (to rounding): the fibre is no longer than where the tendon is
+    /// slack (l̃_s), so its force along the tendon, (f_L + f_P)·cos α·Fom, is at most
+    /// (f_L(min(l̃_s, peak)) + f_P(l̃_s))·Fom, f_P rising with length and f_L with it up to its
+    /// peak.
+    pub fn full_force_ceiling(&self, mtl: f64) -> f64 {
+        let lst = self.tendon_slack_length;
+        if !mtl.is_finite() {
+            return f64::INFINITY;
+        }
+        if mtl <= lst {
+            return 0.0;
+        }
+        let h = self.thickness();
+        let slack = ((mtl - lst).powi(2) + h * h).sqrt() / self.optimal_fiber_length;
+        let active = self.curves.active(slack.min(self.curves.active_peak())).0;
+        (active + self.curves.passive(slack).0) * self.max_isometric_force
+    }
+
     /// The equilibrium at musculotendon length `mtl` (m) and activation `a` ∈ [0, 1].
     pub fn equilibrium(&self, mtl: f64, activation: f64) -> Result<State, EquilibriumError> {
         if !(mtl.is_finite() && mtl > 0.0) {
@@ -237,6 +256,44 @@ mod tests {
                 tendon_strain_at_fom: 0.0335,
             },
             rigid_tendon: false,
+        }
+    }
+
+    /// The ceiling is above the full force (to rounding) at every length, slack to far
+    /// stretched, rigid or compliant tendon, and within 2 % of it where the tendon is rigid and
+    /// the fibre short of its peak (it then differs only by cos α).
+    #[test]
+    fn the_full_force_ceiling_is_above_the_full_force() {
+        for set in [CurveSet::Thesis, CurveSet::Thelen2003] {
+            for pennation in [0.0, 0.3] {
+                for rigid_tendon in [false, true] {
+                    let u = Unit {
+                        rigid_tendon,
+                        ..unit(set, pennation)
+                    };
+                    for k in 0..=400 {
+                        let mtl = 0.2 + 0.25 * k as f64 / 400.0;
+                        // Just above slack Thelen's f_L, which never reaches zero, outpulls the
+                        // tendon at every fibre length of an unpennated fibre: no equilibrium,
+                        // and the solve says so.
+                        let Ok(state) = u.equilibrium(mtl, 1.0) else {
+                            assert!(set == CurveSet::Thelen2003 && mtl < 0.255, "{mtl}");
+                            continue;
+                        };
+                        let full = state.force;
+                        let ceiling = u.full_force_ceiling(mtl);
+                        // (Where they are the same formula, to rounding.)
+                        assert!(
+                            ceiling >= full * (1.0 - 1e-12),
+                            "{set:?} {pennation} {mtl}: {ceiling} < {full}"
+                        );
+                        let l = (mtl - 0.25) / 0.12;
+                        if rigid_tendon && pennation == 0.0 && l > 0.5 && l < 0.9 {
+                            assert!(ceiling <= 1.02 * full, "{set:?} {mtl}: {ceiling} {full}");
+                        }
+                    }
+                }
+            }
         }
     }
 

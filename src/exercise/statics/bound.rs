@@ -13,6 +13,7 @@ use super::equilibrium::Equilibrium;
 use super::programme::{self, Bounds, Largest, ProgrammeError};
 use super::{StaticError, StaticPosture};
 use crate::model::Model;
+use crate::muscle::Unit;
 
 /// How far short of a contact's dual feasibility (−y·r_c, N per N) a multiplier set may fall and
 /// still bound: the simplex's multipliers meet it to its optimality tolerance (1e-11), and
@@ -152,6 +153,21 @@ fn proves_infeasible(eq: &Equilibrium, bounds: &Bounds, y: &[f64]) -> bool {
     least > CERTAIN * scale
 }
 
+/// An upper bound on `lazy_bound`'s value from `y` at `eq` without solving any equilibrium: each
+/// full force at its ceiling (`Unit::full_force_ceiling`), each passive force at zero (a lower
+/// bound, which a negative cost takes as its most), widened by 1e-9 for rounding. `None` where
+/// `y` is not dual feasible.
+fn ceiling_bound(model: &Model, eq: &Equilibrium, y: &[f64]) -> Option<f64> {
+    let bound = bound_with(eq, y, |i, cost| {
+        if cost <= 0.0 {
+            return Some(0.0);
+        }
+        let ceiling = Unit::of(&model.muscles[i]).full_force_ceiling(eq.lengths[i]);
+        ceiling.is_finite().then_some(cost * ceiling)
+    })?;
+    Some(bound + 1e-9 * (bound.abs() + 1.0))
+}
+
 /// A family's best point: its index, force ranges and largest force.
 #[derive(Clone, Debug)]
 pub struct Best {
@@ -181,6 +197,10 @@ pub struct Scan {
     pub first_error: Option<StaticError>,
     /// Programmes solved (the tests' accounting).
     pub solved: usize,
+    /// Points bounded, and of those the bounds solved rather than ruled out by their ceiling
+    /// (the tests' accounting).
+    pub bounded: usize,
+    pub exact_bounds: usize,
 }
 
 /// The point of `points` (`None` where a posture has no equilibrium) with the largest F* under
@@ -272,18 +292,65 @@ pub fn scan(
                 .min_by_key(|&j| (j.abs_diff(k), j))
         })
         .collect();
-    let mut order: Vec<(f64, usize)> = (0..points.len())
+    // The multipliers each bound is taken from, as they were before this scan's solves.
+    let lent_y: Vec<Option<Vec<f64>>> = lent
+        .iter()
+        .map(|j| Some(hints[(*j)?].as_ref()?.multipliers.clone()))
+        .collect();
+    let mut exact_bounds = 0;
+    let mut exact = |forces: &mut Forces, k: usize, eq: &Equilibrium| {
+        exact_bounds += 1;
+        lent_y[k]
+            .as_ref()
+            .and_then(|y| lazy_bound(forces, k, eq, y))
+            .unwrap_or(f64::INFINITY)
+    };
+    // The points in the order of their bounds (descending, then by index), as if every bound
+    // were solved; a bound is solved only once no unsolved point can come before it, each
+    // point's ceiling (`ceiling_bound`) being above its bound.
+    let mut pending: Vec<(f64, usize)> = (0..points.len())
         .filter(|&k| !done[k])
         .filter_map(|k| {
             let eq = points[k]?;
-            let bound = lent[k]
-                .and_then(|j| lazy_bound(&mut forces, k, eq, &hints[j].as_ref()?.multipliers))
+            let ceiling = lent_y[k]
+                .as_ref()
+                .and_then(|y| ceiling_bound(model, eq, y))
                 .unwrap_or(f64::INFINITY);
-            Some((bound, k))
+            Some((ceiling, k))
         })
         .collect();
-    order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-    for (bound, k) in order {
+    pending.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    let bounded = pending.len();
+    let mut pending = pending.into_iter().peekable();
+    let mut known: Vec<(f64, usize)> = Vec::new();
+    loop {
+        while let Some(&(ceiling, k)) = pending.peek() {
+            let top = known.iter().map(|b| b.0).fold(f64::NEG_INFINITY, f64::max);
+            if !known.is_empty() && ceiling < top {
+                break;
+            }
+            pending.next();
+            let Some(eq) = points[k] else { continue };
+            let bound = exact(&mut forces, k, eq);
+            known.push((bound, k));
+            if bound == f64::INFINITY && ceiling < f64::INFINITY {
+                // An equilibrium failed where the ceiling needed none: solve every bound.
+                known.extend(
+                    pending
+                        .by_ref()
+                        .filter_map(|(_, j)| Some((exact(&mut forces, j, points[j]?), j))),
+                );
+                break;
+            }
+        }
+        // The largest known bound, the lowest index among equal ones.
+        let Some(at) = (0..known.len()).min_by(|&a, &b| {
+            let (x, y) = (known[a], known[b]);
+            y.0.total_cmp(&x.0).then(x.1.cmp(&y.1))
+        }) else {
+            break;
+        };
+        let (bound, k) = known.swap_remove(at);
         if let Some(b) = &best {
             let f = b.largest.force;
             if bound < f - PRUNE_MARGIN * f.abs() - 1e-6 {
@@ -301,5 +368,7 @@ pub fn scan(
         },
         best,
         solved,
+        bounded,
+        exact_bounds,
     }
 }
