@@ -8,6 +8,9 @@
 //! y·(−g) + Σ_m max over [P_m, A_m] of (−y·r_m) F_m, with equality for the programme's optimal
 //! multipliers. The columns depend on the posture alone, so multipliers that were optimal at a
 //! point with other muscle parameters stay dual feasible there, and their bound stays close.
+//! The same duality proves a posture infeasible (`proves_infeasible`), and a closed-form
+//! ceiling on each full force bounds the bound itself without any equilibrium
+//! (`ceiling_bound`), so most bounds and most infeasible programmes are never solved.
 
 use super::equilibrium::Equilibrium;
 use super::programme::{self, Bounds, Largest, ProgrammeError};
@@ -112,7 +115,7 @@ fn lazy_bound(forces: &mut Forces, k: usize, eq: &Equilibrium, y: &[f64]) -> Opt
     })
 }
 
-/// How far above zero a certificate's bound on the rows' least residual must be, as a share of
+/// How far above zero a proof's bound on the rows' least residual must be, as a share of
 /// the rows' scale, to count as proof: 10⁴ times the simplex's feasibility tolerance (10⁻¹⁰ of
 /// that scale, `simplex.rs`), so phase 1 would end infeasible there as well.
 const CERTAIN: f64 = 1e-6;
@@ -120,7 +123,7 @@ const CERTAIN: f64 = 1e-6;
 /// largest entry): rounding of a product that is zero in exact arithmetic (seen up to 6e-17).
 const ROUNDING: f64 = 1e-12;
 
-/// Whether multipliers `y` (`programme::infeasibility`, |y_q| ≤ 1) prove that no forces within
+/// Whether multipliers `y` (`simplex::Outcome::Infeasible`, |y_q| ≤ 1) prove that no forces within
 /// `bounds` hold the girdle at `eq`: y·(−g) − Σ_m max over [P_m, A_m] of (y·r_m)·F_m bounds the
 /// rows' least residual from below (weak duality), and the contacts and F, which range over
 /// [0, ∞), must not be able to lower it (y·r ≤ 0). The columns depend on the posture alone, so a
