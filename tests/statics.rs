@@ -810,6 +810,14 @@ fn the_static_fit_with_a_longer_search() {
             .filter(|m| m["activation"].as_f64().unwrap() >= 1.0 - 1e-9)
             .map(|m| m["name"].as_str().unwrap())
             .collect();
+        // The equilibrium row whose moment is worth most force there.
+        let (row, rate) = exercise["force_per_moment_n_per_nm"]
+            .as_object()
+            .unwrap()
+            .iter()
+            .map(|(q, v)| (q.as_str(), v.as_f64().unwrap()))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .unwrap();
         let contact = exercise["contact_forces"]
             .as_array()
             .unwrap()
@@ -818,7 +826,8 @@ fn the_static_fit_with_a_longer_search() {
             .fold(0.0f64, f64::max);
         off_bound += &format!(
             "\n  at {name}: {muscle} a {:.2}, {:.1} N, {:.2} N per N of full force, l/Lom {:.2}; \
-             fully active: {}; largest contact force {contact:.1} N\n",
+             fully active: {}; largest contact force {contact:.1} N; the {row} row binds most, \
+             {rate:+.2} N of force per N·m\n",
             it["activation"].as_f64().unwrap(),
             it["force_n"].as_f64().unwrap(),
             it["force_per_full_force"].as_f64().unwrap(),
