@@ -119,10 +119,13 @@ impl Curves {
     pub fn active_peak(&self) -> f64 {
         match self.set {
             CurveSet::Thesis => {
-                let top = (0..FL_POINTS.len())
-                    .max_by(|&a, &b| FL_POINTS[a].total_cmp(&FL_POINTS[b]))
-                    .unwrap_or(0);
-                FL_START + FL_STEP * top as f64
+                static PEAK: OnceLock<f64> = OnceLock::new();
+                *PEAK.get_or_init(|| {
+                    let top = (0..FL_POINTS.len())
+                        .max_by(|&a, &b| FL_POINTS[a].total_cmp(&FL_POINTS[b]))
+                        .unwrap_or(0);
+                    FL_START + FL_STEP * top as f64
+                })
             }
             CurveSet::Thelen2003 => 1.0,
         }

@@ -87,6 +87,12 @@ impl Unit {
         self.optimal_fiber_length * self.pennation_angle.sin()
     }
 
+    /// The normalised fibre length where the tendon is exactly slack at musculotendon length
+    /// `mtl` (> Lst), `h` the thickness: the longest the fibre can be.
+    fn slack_fibre(&self, mtl: f64, h: f64) -> f64 {
+        ((mtl - self.tendon_slack_length).powi(2) + h * h).sqrt() / self.optimal_fiber_length
+    }
+
     /// The state with the fibre at normalised length `l` (given a tendon strain from the
     /// geometry), and the residual f_T − fibre force (Fom units) with the partial derivatives
     /// the solve and the parameter sensitivities need.
@@ -95,7 +101,7 @@ impl Unit {
     }
 
     /// `evaluate` with the fibre's thickness `h` = Lom·sin α0 given (the solve's iterations take
-    /// it once: the sine was an eighth of a static fit's time).
+    /// it once: in a profile the sine was an eighth of a static fit's time).
     fn evaluate_with(&self, mtl: f64, l: f64, activation: f64, h: f64) -> (State, Partials) {
         let lom = self.optimal_fiber_length;
         let fiber = l * lom;
@@ -174,8 +180,7 @@ impl Unit {
         if mtl <= lst {
             return 0.0;
         }
-        let h = self.thickness();
-        let slack = ((mtl - lst).powi(2) + h * h).sqrt() / self.optimal_fiber_length;
+        let slack = self.slack_fibre(mtl, self.thickness());
         let active = self.curves.active(slack.min(self.curves.active_peak())).0;
         (active + self.curves.passive(slack).0) * self.max_isometric_force
     }
@@ -191,8 +196,7 @@ impl Unit {
         if mtl <= lst {
             return Ok(self.slack(mtl));
         }
-        // The fibre length where the tendon is exactly slack: the longest the fibre can be.
-        let hi = ((mtl - lst).powi(2) + h * h).sqrt() / lom;
+        let hi = self.slack_fibre(mtl, h);
         if self.rigid_tendon {
             let (mut state, _) = self.evaluate_with(mtl, hi, activation, h);
             state.tendon_length = lst;

@@ -156,16 +156,16 @@ fn proves_infeasible(eq: &Equilibrium, bounds: &Bounds, y: &[f64]) -> bool {
     least > CERTAIN * scale
 }
 
-/// An upper bound on `lazy_bound`'s value from `y` at `eq` without solving any equilibrium: each
-/// full force at its ceiling (`Unit::full_force_ceiling`), each passive force at zero (a lower
-/// bound, which a negative cost takes as its most), widened by 1e-9 for rounding. `None` where
-/// `y` is not dual feasible.
-fn ceiling_bound(model: &Model, eq: &Equilibrium, y: &[f64]) -> Option<f64> {
+/// An upper bound on `lazy_bound`'s value from `y` at `eq` (`units` the model's muscles) without
+/// solving any equilibrium: each full force at its ceiling (`Unit::full_force_ceiling`), each
+/// passive force at zero (a lower bound, which a negative cost takes as its most), widened by
+/// 1e-9 for rounding. `None` where `y` is not dual feasible.
+fn ceiling_bound(units: &[Unit], eq: &Equilibrium, y: &[f64]) -> Option<f64> {
     let bound = bound_with(eq, y, |i, cost| {
         if cost <= 0.0 {
             return Some(0.0);
         }
-        let ceiling = Unit::of(&model.muscles[i]).full_force_ceiling(eq.lengths[i]);
+        let ceiling = units[i].full_force_ceiling(eq.lengths[i]);
         ceiling.is_finite().then_some(cost * ceiling)
     })?;
     Some(bound + 1e-9 * (bound.abs() + 1.0))
@@ -311,13 +311,14 @@ pub fn scan(
     // The points in the order of their bounds (descending, then by index), as if every bound
     // were solved; a bound is solved only once no unsolved point can come before it, each
     // point's ceiling (`ceiling_bound`) being above its bound.
+    let units: Vec<Unit> = model.muscles.iter().map(Unit::of).collect();
     let mut pending: Vec<(f64, usize)> = (0..points.len())
         .filter(|&k| !done[k])
         .filter_map(|k| {
             let eq = points[k]?;
             let ceiling = lent_y[k]
                 .as_ref()
-                .and_then(|y| ceiling_bound(model, eq, y))
+                .and_then(|y| ceiling_bound(&units, eq, y))
                 .unwrap_or(f64::INFINITY);
             Some((ceiling, k))
         })

@@ -200,55 +200,6 @@ pub fn largest(eq: &Equilibrium, bounds: &Bounds) -> Result<Largest, ProgrammeEr
     largest_from(eq, bounds, None)
 }
 
-/// The largest-force programme's numbers in the simplex's form: columns muscles, contacts, F;
-/// rows the free coordinates; minimise −F.
-struct Data {
-    columns: Vec<Vec<f64>>,
-    b: Vec<f64>,
-    cost: Vec<f64>,
-    lower: Vec<f64>,
-    upper: Vec<f64>,
-}
-
-impl Data {
-    fn of(eq: &Equilibrium, bounds: &Bounds) -> Data {
-        let c = &eq.columns;
-        let (m, k) = (c.muscles.len(), c.contacts.len());
-        let row = |g: &Vec<f64>| -> Vec<f64> { eq.free.iter().map(|&q| g[q]).collect() };
-        let columns: Vec<Vec<f64>> = c
-            .muscles
-            .iter()
-            .chain(&c.contacts)
-            .chain(std::iter::once(&c.apparatus))
-            .map(row)
-            .collect();
-        let b: Vec<f64> = row(&c.gravity).iter().map(|g| -g).collect();
-        let mut cost = vec![0.0; m + k + 1];
-        cost[m + k] = -1.0;
-        let mut lower = bounds.passive.clone();
-        lower.extend(std::iter::repeat_n(0.0, k + 1));
-        let mut upper = bounds.active.clone();
-        upper.extend(std::iter::repeat_n(f64::INFINITY, k + 1));
-        Data {
-            columns,
-            b,
-            cost,
-            lower,
-            upper,
-        }
-    }
-
-    fn problem(&self) -> simplex::Problem<'_> {
-        simplex::Problem {
-            columns: &self.columns,
-            b: &self.b,
-            cost: &self.cost,
-            lower: &self.lower,
-            upper: &self.upper,
-        }
-    }
-}
-
 /// `largest`, the simplex started from `warm` where that basis is a vertex here (the vertex
 /// reached, and so the multipliers where it is degenerate, may differ from a cold start's; F*
 /// does not).
@@ -267,10 +218,30 @@ pub fn largest_or_proof(
     bounds: &Bounds,
     warm: Option<&simplex::Basis>,
 ) -> Result<Largest, (ProgrammeError, Option<Vec<f64>>)> {
-    let (m, k) = (eq.columns.muscles.len(), eq.columns.contacts.len());
-    let data = Data::of(eq, bounds);
-    let problem = data.problem();
-    let columns = &data.columns;
+    let c = &eq.columns;
+    let (m, k) = (c.muscles.len(), c.contacts.len());
+    let row = |g: &Vec<f64>| -> Vec<f64> { eq.free.iter().map(|&q| g[q]).collect() };
+    let columns: Vec<Vec<f64>> = c
+        .muscles
+        .iter()
+        .chain(&c.contacts)
+        .chain(std::iter::once(&c.apparatus))
+        .map(row)
+        .collect();
+    let b: Vec<f64> = row(&c.gravity).iter().map(|g| -g).collect();
+    let mut cost = vec![0.0; m + k + 1];
+    cost[m + k] = -1.0;
+    let mut lower = bounds.passive.clone();
+    lower.extend(std::iter::repeat_n(0.0, k + 1));
+    let mut upper = bounds.active.clone();
+    upper.extend(std::iter::repeat_n(f64::INFINITY, k + 1));
+    let problem = simplex::Problem {
+        columns: &columns,
+        b: &b,
+        cost: &cost,
+        lower: &lower,
+        upper: &upper,
+    };
     let vertex = simplex::solve_from(&problem, warm).map_err(|o| match o {
         simplex::Outcome::Infeasible(y) => (ProgrammeError::Infeasible, Some(y)),
         other => (ProgrammeError::Solver(format!("{other:?}")), None),
