@@ -120,7 +120,7 @@ fn lazy_bound(forces: &mut Forces, k: usize, eq: &Equilibrium, y: &[f64]) -> Opt
 /// that scale, `simplex.rs`), so phase 1 would end infeasible there as well.
 const CERTAIN: f64 = 1e-6;
 /// What a proof's y·r may exceed zero by for a column over [0, ∞) (per unit of the column's
-/// largest entry): rounding of a product that is zero in exact arithmetic (seen up to 6e-17).
+/// largest entry): rounding of a product that is zero in exact arithmetic (up to 6e-17 in a manual run).
 const ROUNDING: f64 = 1e-12;
 
 /// Whether multipliers `y` (`simplex::Outcome::Infeasible`, |y_q| ≤ 1) prove that no forces within
